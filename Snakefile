@@ -1,0 +1,18 @@
+# Kirigami-inspired inflatables (Jin et al., Adv. Mater. 2020): the whole study.
+# Rules are declarations; the physics lives in src/kirigami.  `snakemake -c2`.
+from snakemake.utils import min_version
+
+min_version("9.0")
+
+
+configfile: "config.yaml"
+
+
+include: "workflow/rules/common.smk"
+include: "workflow/rules/cell.smk"
+
+
+rule all:
+    default_target: True
+    input:
+        ALL_TARGETS,

@@ -1,0 +1,196 @@
+$schema: "https://json-schema.org/draft/2020-12/schema"
+description: >
+  Configuration of the kirigami inflatables study. Units: mm, N, MPa (N/mm^2).
+  Unknown keys are refused at every level.
+type: object
+additionalProperties: false
+required: [out_dir, geometry, plastic, elastomer, interface, load, mesh, solver, cell_grid,
+           k_sensitivity, calibration, ring, strip]
+
+$defs:
+  H_over_L:
+    type: number
+    minimum: 0.5
+    maximum: 2.0
+    description: cell height over cell width, H/L (the paper's design range)
+  delta1_over_L:
+    type: number
+    minimum: 0.02
+    maximum: 0.18
+    description: hinge width at the tips of the horizontal slits over L (the paper's design range)
+  cell_point:
+    type: array
+    description: one cell as [H/L, delta1/L]
+    prefixItems:
+      - {$ref: "#/$defs/H_over_L"}
+      - {$ref: "#/$defs/delta1_over_L"}
+    minItems: 2
+    maxItems: 2
+    items: false
+
+properties:
+  out_dir:
+    type: string
+    minLength: 1
+    description: folder every result is written under (results/ for the study, elsewhere for smoke runs)
+
+  geometry:
+    type: object
+    additionalProperties: false
+    required: [L_mm, delta2_over_L, slit_width_mm]
+    properties:
+      L_mm: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "cell width L in mm (circumferential)"}
+      delta2_over_L: {type: number, exclusiveMinimum: 0, maximum: 0.2, description: "hinge width at the tips of the vertical slits over L"}
+      slit_width_mm: {type: number, exclusiveMinimum: 0, maximum: 10, description: "slit width b in mm (not given by the paper)"}
+
+  plastic:
+    type: object
+    additionalProperties: false
+    required: [thickness_mm, E_MPa, nu]
+    properties:
+      thickness_mm: {type: number, exclusiveMinimum: 0, maximum: 10, description: "plastic sheet thickness t_p in mm"}
+      E_MPa: {type: number, exclusiveMinimum: 0, maximum: 1000000, description: "Young's modulus of the sheet in MPa"}
+      nu: {type: number, minimum: 0, exclusiveMaximum: 0.5, description: "Poisson's ratio of the sheet"}
+
+  elastomer:
+    type: object
+    additionalProperties: false
+    required: [model, thickness_mm, mu_MPa, Jm]
+    properties:
+      model: {enum: [two_field, smeared], description: "two_field: the coating has its own displacement field; smeared: it sees the cell's macro stretch only"}
+      thickness_mm: {type: number, exclusiveMinimum: 0, maximum: 100, description: "elastomer thickness t_e in mm (must exceed the plastic's)"}
+      mu_MPa: {type: number, exclusiveMinimum: 0, maximum: 100, description: "Gent shear modulus in MPa"}
+      Jm: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "Gent locking parameter J_m"}
+
+  interface:
+    type: object
+    additionalProperties: false
+    required: [law, k_factor, slip_limit_mm]
+    properties:
+      law: {enum: [linear, gent], description: "interface law between the elastomer and the plastic"}
+      k_factor: {type: number, exclusiveMinimum: 0, maximum: 1000000, description: "factor on k = 4 mu / t_f"}
+      slip_limit_mm: {type: number, exclusiveMinimum: 0, maximum: 100, description: "slip at which the gent interface law locks, mm"}
+
+  load:
+    type: object
+    additionalProperties: false
+    required: [Pbar_N_per_mm]
+    properties:
+      Pbar_N_per_mm: {type: number, exclusiveMinimum: 0, maximum: 10, description: "normalised pressure Pbar = P R in N/mm"}
+
+  mesh:
+    type: object
+    additionalProperties: false
+    required: [order, size_slit_mm, size_panel_mm, size_hinge_mm]
+    properties:
+      order: {enum: [1, 2], description: "Lagrange order of both displacement fields"}
+      size_slit_mm: {type: number, minimum: 0.005, maximum: 5, description: "element size in and around the slits, mm"}
+      size_panel_mm: {type: number, minimum: 0.005, maximum: 20, description: "element size in the middle of the panels, mm"}
+      size_hinge_mm: {type: number, minimum: 0.005, maximum: 5, description: "element size at the hinges, mm"}
+
+  solver:
+    type: object
+    additionalProperties: false
+    required: [linear_solver, newton_rtol, newton_max_iter, load_steps, min_load_increment, max_cutbacks]
+    properties:
+      linear_solver: {enum: [auto, pardiso, superlu], description: "sparse direct solver (auto: pardiso when installed)"}
+      newton_rtol: {type: number, exclusiveMinimum: 0, maximum: 0.01, description: "Newton tolerance on the residual norm relative to the load's"}
+      newton_max_iter: {type: integer, minimum: 2, maximum: 500, description: "Newton iterations per load step before a cut-back"}
+      load_steps: {type: integer, minimum: 1, maximum: 1000, description: "initial number of equal load increments"}
+      min_load_increment: {type: number, exclusiveMinimum: 0, maximum: 1, description: "smallest load increment (fraction of Pbar) before the point is reported failed"}
+      max_cutbacks: {type: integer, minimum: 0, maximum: 100, description: "cut-backs allowed over a solve"}
+
+  cell_grid:
+    type: object
+    additionalProperties: false
+    required: [H_over_L, delta1_over_L, fields_for]
+    properties:
+      H_over_L:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {$ref: "#/$defs/H_over_L"}
+        description: H/L values of the sweep, each in [0.5, 2.0]
+      delta1_over_L:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {$ref: "#/$defs/delta1_over_L"}
+        description: delta1/L values of the sweep, each in [0.02, 0.18]
+      fields_for:
+        type: array
+        items: {$ref: "#/$defs/cell_point"}
+        description: grid cells whose deformed field is written as VTU
+
+  k_sensitivity:
+    type: object
+    additionalProperties: false
+    required: [factors, cells, laws]
+    properties:
+      factors:
+        type: array
+        minItems: 2
+        items: {type: number, exclusiveMinimum: 0, maximum: 1000000}
+        description: factors on k to sweep (at least two decades apart for the study)
+      cells:
+        type: array
+        minItems: 1
+        items: {$ref: "#/$defs/cell_point"}
+        description: reference cells [H/L, delta1/L]
+      laws:
+        type: array
+        minItems: 1
+        items: {enum: [linear, gent]}
+        description: interface laws to sweep
+
+  calibration:
+    type: object
+    additionalProperties: false
+    required: [enabled, H_over_L, delta1_over_L, eps_phi, k_factor_bounds]
+    properties:
+      enabled: {type: boolean, description: "run the k-factor calibration and the fitted database"}
+      H_over_L: {$ref: "#/$defs/H_over_L"}
+      delta1_over_L: {$ref: "#/$defs/delta1_over_L"}
+      eps_phi: {type: number, exclusiveMinimum: 0, maximum: 5, description: "hoop strain the paper reports at that cell"}
+      k_factor_bounds:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {type: number, exclusiveMinimum: 0, maximum: 1000000}
+        description: "[low, high] search interval of the k factor"
+
+  ring:
+    type: object
+    additionalProperties: false
+    required: [n_cells, H_over_L, stiff_delta1_over_L, delta1_over_L, field_for]
+    properties:
+      n_cells: {type: integer, minimum: 2, maximum: 64, description: "cells around the ring (n_phi)"}
+      H_over_L: {$ref: "#/$defs/H_over_L"}
+      stiff_delta1_over_L: {$ref: "#/$defs/delta1_over_L"}
+      delta1_over_L:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {$ref: "#/$defs/delta1_over_L"}
+        description: delta1/L of the soft cells, one ring solve each
+      field_for: {$ref: "#/$defs/delta1_over_L"}
+
+  strip:
+    type: object
+    additionalProperties: false
+    required: [worked_example]
+    properties:
+      worked_example:
+        type: object
+        additionalProperties: false
+        required: [P_kPa, r_mm, t_mm, eps_z, eps_phi_e, eps_phi, eps_tot, delta1_over_L]
+        description: the paper's worked example of the strip model (section 5 of DESIGN.md)
+        properties:
+          P_kPa: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "pressure, kPa"}
+          r_mm: {type: number, exclusiveMinimum: 0, maximum: 10000, description: "initial radius, mm"}
+          t_mm: {type: number, exclusiveMinimum: 0, maximum: 100, description: "elastomer thickness, mm"}
+          eps_z: {type: number, minimum: -0.5, maximum: 5, description: "axial strain set by the kirigami"}
+          eps_phi_e: {type: number, exclusiveMinimum: 0, maximum: 20, description: "hoop strain of the bare strip the paper reports"}
+          eps_phi: {type: number, exclusiveMinimum: 0, maximum: 5, description: "hoop strain of the kirigami cell"}
+          eps_tot: {type: number, exclusiveMinimum: 0, maximum: 20, description: "hoop strain wanted of the cell with a strip removed"}
+          delta1_over_L: {$ref: "#/$defs/delta1_over_L"}
