@@ -1,0 +1,247 @@
+"""Finite-element building blocks: regions, periodic DOF maps, energy terms, assembly.
+
+Every energy of the cell, ring and column models has the same shape: a
+quadrature-point "strain" that is *linear* in the element's unknowns ``z_p``,
+
+    eps(X) = sum_p z_p G_p(X),
+
+and an energy density ``f(eps)``.  For a hyperelastic field ``eps = F`` (four
+components): the fluctuation's gradient and the macro stretches,
+``F = sum_k m_k E_k(X) + grad w``.  For the interface ``eps = d = w_e - w_p``
+(two components).  So one term gives
+
+    Pi = int f(eps) dA,  r_p = int f'(eps) . G_p dA,  K_pq = int G_p . f''(eps) . G_q dA,
+
+evaluated with batched matrix products over elements and quadrature points, and
+scattered into a sparsity pattern fixed once per mesh (FElupe's recipe).
+scikit-fem supplies shape functions and quadrature.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Callable
+
+import numpy as np
+import scipy.sparse as sp
+import skfem
+
+
+@dataclass
+class Region:
+    """Scalar Lagrange basis of order ``order`` on the elements ``elements`` of ``mesh``."""
+
+    mesh: skfem.MeshTri1
+    order: int
+    elements: np.ndarray | None = None
+    intorder: int = 2
+    basis: skfem.CellBasis = field(init=False)
+
+    def __post_init__(self) -> None:
+        element = skfem.ElementTriP2() if self.order == 2 else skfem.ElementTriP1()
+        self.basis = skfem.CellBasis(self.mesh, element, intorder=self.intorder, elements=self.elements)
+
+    @property
+    def dofs(self) -> np.ndarray:
+        """Global scalar DOFs of each element, ``(n_basis, n_elements)``."""
+        return self.basis.element_dofs
+
+    @property
+    def phi(self) -> np.ndarray:
+        """Shape function values ``(n_basis, n_elements, n_qp)``."""
+        return np.array([np.asarray(b[0]) for b in self.basis.basis])
+
+    @property
+    def dphi(self) -> np.ndarray:
+        """Shape function gradients ``(n_basis, 2, n_elements, n_qp)``."""
+        return np.array([b[0].grad for b in self.basis.basis])
+
+    @property
+    def dx(self) -> np.ndarray:
+        """Quadrature weights times Jacobians ``(n_elements, n_qp)``."""
+        return self.basis.dx
+
+    @property
+    def X(self) -> np.ndarray:
+        """Reference coordinates of the quadrature points ``(2, n_elements, n_qp)``."""
+        return np.asarray(self.basis.global_coordinates())
+
+
+def periodic_masters(doflocs: np.ndarray, active: np.ndarray, width: float, height: float | None, tol: float = 1e-8):
+    """Number the scalar DOFs ``active`` up to periodicity.
+
+    DOFs whose locations differ by a multiple of ``width`` in ``x`` (and of
+    ``height`` in ``y`` when ``height`` is given) share one index.  Returns
+    ``(index, n)``: ``index[dof]`` in ``0..n-1`` for active DOFs, ``-1`` otherwise.
+    """
+    x = np.mod(doflocs[0, active], width)
+    x[np.abs(x - width) < tol] = 0.0
+    y = doflocs[1, active].copy()
+    if height is not None:
+        y = np.mod(y, height)
+        y[np.abs(y - height) < tol] = 0.0
+    key = np.round(np.stack([x, y], axis=1) / tol).astype(np.int64)
+    _, inverse = np.unique(key, axis=0, return_inverse=True)
+    # number masters in order of first appearance so the numbering follows the DOFs'
+    order = np.unique(inverse, return_index=True)[1]
+    rank = np.empty(order.size, dtype=np.int64)
+    rank[np.argsort(order)] = np.arange(order.size)
+    index = np.full(doflocs.shape[1], -1, dtype=np.int64)
+    index[active] = rank[inverse.ravel()]
+    return index, int(order.size)
+
+
+class Term:
+    """``Pi = int f(eps) dA`` with ``eps = sum_p z[idx_p] G_p`` on the elements of one region.
+
+    ``idx`` (n_p, n_el): the unknowns of each element (``N``, one past the last
+    unknown, for a fixed zero); ``G`` (n_p, c, n_el, n_qp); ``dx`` (n_el, n_qp);
+    ``density(eps) -> (f, f', f'')`` on ``eps`` of shape (c, n_el, n_qp).
+    """
+
+    def __init__(self, idx: np.ndarray, G: np.ndarray, dx: np.ndarray, density: Callable, name: str = ""):
+        self.idx, self.G, self.dx, self.density, self.name = idx, G, dx, density, name
+
+    def strain(self, z_ext: np.ndarray) -> np.ndarray:
+        """``eps`` (c, n_el, n_qp) at the quadrature points."""
+        return np.einsum("pe,pceq->ceq", z_ext[self.idx], self.G, optimize=True)
+
+    def energy(self, z_ext: np.ndarray) -> float:
+        f = self.density(self.strain(z_ext), order=0)
+        return float(np.sum(f * self.dx))
+
+    def assemble(self, z_ext: np.ndarray):
+        """``(Pi, r_e (n_p, n_el), K_e (n_p, n_p, n_el))``."""
+        f, df, ddf = self.density(self.strain(z_ext), order=2)
+        G = np.moveaxis(self.G, (2, 3), (0, 1))  # (e, q, p, c)
+        w = self.dx[..., None]
+        r = np.einsum("eqpc,ceq->pe", G, df * self.dx, optimize=True)
+        H = np.moveaxis(ddf, (2, 3), (0, 1)) * w[..., None]  # (e, q, c, c)
+        K = np.einsum("eqpc,eqcd,eqsd->pse", G, H, G, optimize=True)
+        return float(np.sum(f * self.dx)), r, K
+
+
+class Assembler:
+    """Sums terms into a residual and a CSR tangent of ``n`` unknowns, pattern built once."""
+
+    def __init__(self, terms: list[Term], n: int):
+        self.terms, self.n = terms, n
+        rows, cols, owners = [], [], []
+        for t in terms:
+            P, E = t.idx.shape
+            r = np.broadcast_to(t.idx[:, None, :], (P, P, E)).ravel()
+            c = np.broadcast_to(t.idx[None, :, :], (P, P, E)).ravel()
+            rows.append(r)
+            cols.append(c)
+        rows, cols = np.concatenate(rows), np.concatenate(cols)
+        keep = (rows < n) & (cols < n)
+        lin = rows[keep] * n + cols[keep]
+        uniq, inverse = np.unique(lin, return_inverse=True)
+        self._keep, self._pos = keep, inverse
+        self._nnz = uniq.size
+        ur, uc = np.divmod(uniq, n)
+        indptr = np.searchsorted(ur, np.arange(n + 1))
+        self._indptr, self._indices = indptr, uc
+
+    def extend(self, z: np.ndarray) -> np.ndarray:
+        return np.append(z, 0.0)
+
+    def energy(self, z: np.ndarray) -> float:
+        ze = self.extend(z)
+        return sum(t.energy(ze) for t in self.terms)
+
+    def assemble(self, z: np.ndarray):
+        """``(Pi, r, K)`` of the sum of the terms at ``z``."""
+        ze = self.extend(z)
+        Pi, r, vals = 0.0, np.zeros(self.n + 1), []
+        for t in self.terms:
+            e, re, Ke = t.assemble(ze)
+            Pi += e
+            np.add.at(r, t.idx.ravel(), re.ravel())
+            vals.append(Ke.ravel())
+        data = np.bincount(self._pos, weights=np.concatenate(vals)[self._keep], minlength=self._nnz)
+        K = sp.csr_matrix((data, self._indices, self._indptr), shape=(self.n, self.n))
+        return Pi, r[: self.n], K
+
+
+def hyperelastic_density(material) -> Callable:
+    """``f(eps)`` of a material on ``eps = F`` flattened to 4 components ``(F11, F12, F21, F22)``."""
+
+    def density(eps: np.ndarray, order: int = 2):
+        F = eps.reshape(2, 2, *eps.shape[1:])
+        W = material.function(F)
+        if order == 0:
+            return W
+        P = material.gradient(F).reshape(4, *eps.shape[1:])
+        A = material.hessian(F).reshape(4, 4, *eps.shape[1:])
+        return W, P, A
+
+    return density
+
+
+def interface_density(law) -> Callable:
+    """``f(d) = psi(|d|^2)``, ``f' = 2 psi' d``, ``f'' = 2 psi' I + 4 psi'' d d``."""
+
+    def density(eps: np.ndarray, order: int = 2):
+        s = np.einsum("c...,c...->...", eps, eps)
+        psi, dpsi, ddpsi = law.psi(s)
+        if order == 0:
+            return psi
+        df = 2.0 * dpsi * eps
+        ddf = 2.0 * dpsi * np.eye(2).reshape(2, 2, *([1] * s.ndim)) + 4.0 * ddpsi * np.einsum("c...,d...->cd...", eps, eps)
+        return psi, df, ddf
+
+    return density
+
+
+def gradient_operator(region: Region, E: np.ndarray) -> np.ndarray:
+    """``G`` of ``F = sum_k m_k E_k + grad w``: rows ``(i, b)`` give ``delta_ab dphi_i,d``, rows ``k`` give ``E_k``.
+
+    ``E`` (n_m, 2, 2, n_el, n_qp).  Returns (2 n_b + n_m, 4, n_el, n_qp) with
+    unknown order ``(i, b)`` row-major, then the macro unknowns.
+    """
+    dphi = region.dphi  # (nb, 2, e, q)
+    nb, _, ne, nq = dphi.shape
+    Gw = np.zeros((nb, 2, 2, 2, ne, nq))
+    for b in range(2):
+        Gw[:, b, b] = dphi
+    Gw = Gw.reshape(2 * nb, 4, ne, nq)
+    return np.concatenate([Gw, E.reshape(E.shape[0], 4, ne, nq)], axis=0)
+
+
+def slip_operator(region: Region) -> np.ndarray:
+    """``G`` of ``d = w_e - w_p``: rows ``(i, b)`` of ``w_p`` give ``-delta_ab phi_i``, of ``w_e`` ``+delta_ab phi_i``."""
+    phi = region.phi  # (nb, e, q)
+    nb, ne, nq = phi.shape
+    Gp = np.zeros((nb, 2, 2, ne, nq))
+    for b in range(2):
+        Gp[:, b, b] = phi
+    Gp = Gp.reshape(2 * nb, 2, ne, nq)
+    return np.concatenate([-Gp, Gp], axis=0)
+
+
+def vector_index(scalar_index: np.ndarray, element_dofs: np.ndarray, offset: int) -> np.ndarray:
+    """Raw unknown numbers of a 2-vector field on each element, ``(2 n_b, n_el)``, order ``(i, b)``.
+
+    ``scalar_index`` maps global scalar DOFs to master numbers; component ``b``
+    of master ``s`` is raw unknown ``offset + 2 s + b``.
+    """
+    s = scalar_index[element_dofs]  # (nb, e)
+    if np.any(s < 0):
+        raise ValueError("an element DOF has no master: the region's DOFs are not all active")
+    v = offset + 2 * s[:, None, :] + np.arange(2)[None, :, None]  # (nb, 2, e)
+    return v.reshape(-1, element_dofs.shape[1])
+
+
+def compact_numbering(n_raw: int, fixed: np.ndarray) -> tuple[np.ndarray, int]:
+    """Map raw unknowns to ``0..n-1`` skipping ``fixed`` ones, which map to ``n`` (a zero slot).
+
+    Returns ``(perm, n)`` with ``perm`` of length ``n_raw + 1`` (the last entry, a
+    raw zero slot, also maps to ``n``).
+    """
+    free = np.ones(n_raw, dtype=bool)
+    free[fixed] = False
+    n = int(free.sum())
+    perm = np.full(n_raw + 1, n, dtype=np.int64)
+    perm[:n_raw][free] = np.arange(n)
+    return perm, n

@@ -1,0 +1,135 @@
+"""Newton's method on a total potential with a load ramp (knows nothing of kirigami).
+
+A *problem* offers ``assemble(z, load) -> (Pi, r, K)`` (potential, its gradient
+and exact Hessian), ``energy(z, load) -> Pi`` (``+inf`` outside the admissible
+set) and ``force_scale`` (the norm the residual tolerance is relative to).
+
+Each load step solves ``r(z; load) = 0`` by Newton with a backtracking line
+search on ``Pi`` (Armijo), so no step leaves the admissible set.  The ramp
+starts with ``load_steps`` equal increments, grows the increment after easy
+steps, halves it after a failed one (the *cut-back*), and predicts each step's
+start by extrapolating the last two converged states.  A ramp that cannot go on
+(increment below ``min_increment``, or more than ``max_cutbacks`` cut-backs)
+ends with ``converged = False`` and the last load it reached.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import linsolve
+
+log = logging.getLogger("kirigami")
+
+
+@dataclass(frozen=True)
+class NewtonSettings:
+    rtol: float = 1e-8
+    max_iter: int = 25
+    load_steps: int = 8
+    min_increment: float = 1e-4
+    max_cutbacks: int = 12
+    linear_solver: str = "auto"
+
+    @classmethod
+    def from_config(cls, solver: dict) -> "NewtonSettings":
+        return cls(
+            rtol=solver["newton_rtol"],
+            max_iter=solver["newton_max_iter"],
+            load_steps=solver["load_steps"],
+            min_increment=solver["min_load_increment"],
+            max_cutbacks=solver["max_cutbacks"],
+            linear_solver=solver["linear_solver"],
+        )
+
+
+@dataclass
+class PathResult:
+    z: np.ndarray
+    converged: bool
+    load: float
+    steps: list[dict] = field(default_factory=list)
+    iterations: int = 0
+    cutbacks: int = 0
+    reason: str = ""
+    timing: dict = field(default_factory=lambda: {"assemble_s": 0.0, "solve_s": 0.0, "line_search_s": 0.0})
+
+
+def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict):
+    """Solve one load step from ``z``; returns ``(converged, z, iterations, residual, reason)``."""
+    scale = problem.force_scale
+    rnorm = np.inf
+    for it in range(1, s.max_iter + 1):
+        t0 = time.perf_counter()
+        Pi, r, K = problem.assemble(z, load)
+        t1 = time.perf_counter()
+        timing["assemble_s"] += t1 - t0
+        rnorm = float(np.linalg.norm(r))
+        if not np.isfinite(Pi) or not np.isfinite(rnorm):
+            return False, z, it, rnorm, "non-finite energy or residual"
+        if rnorm <= s.rtol * scale:
+            return True, z, it - 1, rnorm, ""
+        p = linsolve.solve(K, -r, s.linear_solver)
+        t2 = time.perf_counter()
+        timing["solve_s"] += t2 - t1
+        slope = float(r @ p)
+        if not np.all(np.isfinite(p)):
+            return False, z, it, rnorm, "linear solve failed"
+        if slope >= 0.0:
+            return False, z, it, rnorm, "tangent not positive definite along the Newton direction"
+        alpha = 1.0
+        while True:
+            Pi_new = problem.energy(z + alpha * p, load)
+            if np.isfinite(Pi_new) and Pi_new <= Pi + 1e-4 * alpha * slope + 1e-12 * abs(Pi):
+                break
+            alpha *= 0.5
+            if alpha < 1e-8:
+                timing["line_search_s"] += time.perf_counter() - t2
+                return False, z, it, rnorm, "line search found no admissible descent"
+        timing["line_search_s"] += time.perf_counter() - t2
+        z = z + alpha * p
+    return False, z, s.max_iter, rnorm, f"no convergence in {s.max_iter} iterations"
+
+
+def solve_path(problem, z0: np.ndarray, s: NewtonSettings, describe=None) -> PathResult:
+    """Ramp the load factor from 0 to 1; ``describe(z)`` gives the quantities logged per step."""
+    z, lam, dlam = z0.copy(), 0.0, 1.0 / s.load_steps
+    prev: tuple[float, np.ndarray] | None = None
+    out = PathResult(z=z, converged=False, load=0.0)
+    while lam < 1.0 - 1e-12:
+        target = min(1.0, lam + dlam)
+        starts = [z]
+        if prev is not None:
+            guess = z + (z - prev[1]) * (target - lam) / (lam - prev[0])
+            if np.isfinite(problem.energy(guess, target)):
+                starts.insert(0, guess)
+        for start in starts:
+            ok, z_new, its, res, reason = newton(problem, start, target, s, out.timing)
+            out.iterations += its
+            if ok:
+                break
+        if ok:
+            prev, z, lam = (lam, z), z_new, target
+            step = {"load": lam, "iterations": its, "residual": res}
+            if describe is not None:
+                step.update(describe(z))
+            out.steps.append(step)
+            log.info("load %.4f converged in %d iterations, |r| = %.2e %s", lam, its, res,
+                     " ".join(f"{k}={v:.5g}" for k, v in step.items() if k not in ("load", "iterations", "residual")))
+            if its <= 4:
+                dlam = min(2.0 * dlam, 1.0)
+            elif its <= 8:
+                dlam = min(1.5 * dlam, 1.0)
+        else:
+            out.cutbacks += 1
+            dlam *= 0.5
+            log.info("load %.4f failed (%s); cut back to increment %.3g", target, reason, dlam)
+            if dlam < s.min_increment or out.cutbacks > s.max_cutbacks:
+                out.z, out.load, out.reason = z, lam, f"{reason} at load {target:.4f} after {out.cutbacks} cut-backs"
+                return out
+    out.z, out.load, out.converged = z, lam, True
+    return out

@@ -1,0 +1,111 @@
+"""Materials, assembly and the cell solver on an uncut cell, where the answer is known."""
+
+import types
+
+import numpy as np
+import pytest
+import skfem
+from scipy.optimize import fsolve
+
+from kirigami import cell
+from kirigami.materials import GentMembrane, InterfaceLaw, NeoHookePlaneStress
+
+RNG = np.random.default_rng(1)
+
+
+def random_F(n=5, scale=0.2):
+    return np.eye(2)[:, :, None] + scale * RNG.standard_normal((2, 2, n))
+
+
+@pytest.mark.parametrize("mat", [NeoHookePlaneStress(E=4330.0, nu=0.4, t=0.0762), GentMembrane(mu=0.0405, Jm=20.5, t=0.5)])
+def test_material_derivatives_match_finite_differences(mat):
+    F = random_F()
+    P, A = mat.gradient(F), mat.hessian(F)
+    h = 1e-6
+    for b in range(2):
+        for f in range(2):
+            dF = np.zeros_like(F)
+            dF[b, f] = h
+            dW = (mat.function(F + dF) - mat.function(F - dF)) / (2 * h)
+            np.testing.assert_allclose(dW, P[b, f], rtol=1e-6, atol=1e-9 * np.abs(P).max())
+            dP = (mat.gradient(F + dF) - mat.gradient(F - dF)) / (2 * h)
+            np.testing.assert_allclose(dP, A[:, :, b, f], rtol=1e-5, atol=1e-7 * np.abs(A).max())
+
+
+def test_neo_hooke_plane_stress_small_strain_is_hooke():
+    """Uniaxial-stress limit: a small stretch eps in x with free y gives P11 = E t eps."""
+    mat = NeoHookePlaneStress(E=1000.0, nu=0.3, t=1.0)
+    eps = 1e-6
+    c = fsolve(lambda c: mat.gradient(np.diag([1 + eps, c[0]])[:, :, None])[1, 1], [1.0], xtol=1e-12)[0]
+    assert mat.gradient(np.diag([1 + eps, c])[:, :, None])[0, 0, 0] == pytest.approx(1000.0 * eps, rel=1e-4)
+    assert (c - 1) / eps == pytest.approx(-0.3, rel=1e-4)
+
+
+def test_gent_lock_and_admissibility():
+    mat = GentMembrane(mu=0.04, Jm=2.0, t=1.0)
+    F = np.diag([2.0, 1.0])[:, :, None]  # I1 - 3 = 4 + 1 + 1/4 - 3 > Jm
+    assert np.isinf(mat.function(F)).all() and not mat.admissible(F).any()
+    assert np.isinf(NeoHookePlaneStress(1.0, 0.3, 1.0).function(np.diag([1.0, -1.0])[:, :, None])).all()
+
+
+@pytest.mark.parametrize("law", ["linear", "gent"])
+def test_interface_law_derivatives(law):
+    iface = InterfaceLaw(k=0.7, law=law, slip_limit=0.5)
+    s = np.array([0.01, 0.05, 0.2])
+    psi, d1, d2 = iface.psi(s)
+    h = 1e-7
+    np.testing.assert_allclose((iface.psi(s + h)[0] - iface.psi(s - h)[0]) / (2 * h), d1, rtol=1e-6)
+    np.testing.assert_allclose((iface.psi(s + h)[1] - iface.psi(s - h)[1]) / (2 * h), d2, rtol=1e-5, atol=1e-9)
+
+
+def uncut_mesh(L=12.0, H=6.0, nx=5, ny=4):
+    m = skfem.MeshTri.init_tensor(np.linspace(0, L, nx + 1), np.linspace(0, H, ny + 1))
+    m = m.with_subdomains({"plastic": np.arange(m.t.shape[1]), "void": np.array([], dtype=int)})
+    return types.SimpleNamespace(mesh=m, width=L, height=H, periodic_y=True)
+
+
+def test_residual_and_tangent_match_finite_differences(cfg):
+    prob = cell.cell_problem(cfg, uncut_mesh())
+    z = prob.z0 + 1e-3 * RNG.standard_normal(prob.n)
+    z[prob.macro] = [1.05, 0.01, 1.02]
+    Pi, r, K = prob.assemble(z, 0.7)
+    h = 1e-6
+    for _ in range(3):
+        v = RNG.standard_normal(prob.n)
+        fd = (prob.energy(z + h * v, 0.7) - prob.energy(z - h * v, 0.7)) / (2 * h)
+        assert fd == pytest.approx(r @ v, rel=1e-6)
+        dr = (prob.assemble(z + h * v, 0.7)[1] - prob.assemble(z - h * v, 0.7)[1]) / (2 * h)
+        assert np.linalg.norm(dr - K @ v) <= 1e-6 * np.linalg.norm(K @ v)
+
+
+def homogeneous_answer(cfg):
+    """Closed form of an uncut cell: P11 = Pbar lam_phi lam_z, P22 = Pbar lam_phi^2 / 2 on F = diag(a, c)."""
+    p, e = cfg["plastic"], cfg["elastomer"]
+    mu = p["E_MPa"] / (2 * (1 + p["nu"]))
+    lam_star = p["E_MPa"] * p["nu"] / (1 - p["nu"] ** 2)
+    Pbar = cfg["load"]["Pbar_N_per_mm"]
+
+    def stresses(a, c):
+        lnJ = np.log(a * c)
+        P11 = p["thickness_mm"] * (mu * (a - 1 / a) + lam_star * lnJ / a)
+        P22 = p["thickness_mm"] * (mu * (c - 1 / c) + lam_star * lnJ / c)
+        I1 = a**2 + c**2 + 1 / (a * c) ** 2
+        G = e["mu_MPa"] / (1 - (I1 - 3) / e["Jm"])
+        P11 += e["thickness_mm"] * G * (a - 1 / (a**3 * c**2))
+        P22 += e["thickness_mm"] * G * (c - 1 / (a**2 * c**3))
+        return [P11 - Pbar * a * c, P22 - Pbar * a**2 / 2]
+
+    return fsolve(lambda x: stresses(*x), [1.001, 1.0001], xtol=1e-12)
+
+
+@pytest.mark.parametrize("model", ["two_field", "smeared"])
+def test_uncut_cell_inflates_homogeneously_to_the_closed_form(cfg, model):
+    cfg = {**cfg, "elastomer": {**cfg["elastomer"], "model": model}}
+    rec = cell.solve_cell(cfg, 0.5, 0.02, sheet_mesh=uncut_mesh())
+    a, c = homogeneous_answer(cfg)
+    assert rec["converged"]
+    assert rec["eps_phi"] == pytest.approx(a - 1, rel=1e-7)
+    assert rec["eps_z"] == pytest.approx(c - 1, rel=1e-6)
+    assert abs(rec["gamma"]) < 1e-12
+    # the load path is kept and ends at Pbar
+    assert rec["path"][-1]["Pbar_N_per_mm"] == pytest.approx(cfg["load"]["Pbar_N_per_mm"])
