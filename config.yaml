@@ -28,9 +28,15 @@ load:
 
 mesh:
   order: 2                  # Lagrange order of both fields
-  size_slit_mm: 0.12        # element size in and around the slits (2-3 across b)
-  size_panel_mm: 0.8        # element size in the middle of the panels
-  size_hinge_mm: 0.12       # element size at the hinges
+  size_slit_mm: 0.15        # element size in and around the slits (2 across b)
+  size_panel_mm: 1.5        # element size in the middle of the panels
+  size_hinge_mm: 0.05       # element size at the hinges (what convergence hinges on)
+
+mesh_convergence:           # strains against all mesh sizes scaled by a factor (docs/model.md)
+  cells:
+    - [0.5, 0.02]
+    - [2.0, 0.02]
+  factors: [2.0, 1.4, 1.0, 0.7, 0.5]
 
 solver:
   linear_solver: auto       # auto (pardiso if installed, else superlu) | pardiso | superlu
@@ -80,3 +86,31 @@ strip:                      # Gent thin-cylinder inflation of a bare elastomer s
     eps_phi: 0.428
     eps_tot: 1.094
     delta1_over_L: 0.03
+  Jm_sensitivity: [15.0, 18.0, 20.0, 20.5, 21.0, 23.0, 25.0]   # Jm at which eps_phi_e of the example is reported
+
+designs:                    # inverse design (Eqs. 1-6): rules design (one per name below) and jar_resolution
+  jar:
+    target: resources/targets/jar.csv
+    kind: axisymmetric      # Eq. 1: rows (H, delta1) from the cell table
+    rows: 10
+    n_phi: 25               # R = 47.75 mm, P = Pbar / R = 6.4 kPa
+  hook:
+    target: resources/targets/hook.csv
+    kind: path              # Eq. 4: rings of H/L = ring.H_over_L, one stiff cell each, from the ring table
+    rows: 50
+    n_phi: 8                # must be ring.n_cells; P = 20 kPa
+  optimisers:               # all on the same objective; the kept design is the lowest
+    methods: [nelder-mead, lbfgsb-multistart, differential-evolution]
+    seed: 20200716
+    nelder_mead_maxiter: 20000
+    lbfgsb_starts: 4        # the common start + seeded random ones
+    lbfgsb_maxiter: 2000
+    de_maxiter: 300         # generations
+    de_popsize: 10          # population = de_popsize x variables
+    log_every: 500          # a progress line every this many iterations
+  resolution:               # jar mismatch over n_z x n_phi (Fig. S12); target scaled with R
+    design: jar
+    n_z: [4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14]
+    n_phi: [15, 20, 25, 30]
+    methods: [lbfgsb-multistart]
+    lbfgsb_starts: 3

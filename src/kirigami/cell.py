@@ -108,3 +108,35 @@ def solve_cell(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh=None, vt
     if vtu_path is not None:
         problem.write_vtu(path.z, vtu_path)
     return record
+
+
+def run_point(cfg: dict, H_over_L: float, d1_over_L: float, mesh_path, out_json, vtu_path=None, k_factor=None) -> dict:
+    """Workflow entry: solve one grid point on its saved mesh and write its record atomically.
+
+    ``k_factor`` (if given) replaces ``interface.k_factor`` (the calibrated database).
+    A point that does not converge is written with ``converged = false`` and null
+    strains, never as a number.
+    """
+    from .mesh import load_mesh
+
+    if k_factor is not None:
+        cfg = {**cfg, "interface": {**cfg["interface"], "k_factor": float(k_factor)}}
+    record = solve_cell(cfg, H_over_L, d1_over_L, sheet_mesh=load_mesh(mesh_path), vtu_path=vtu_path)
+    record["k_factor"] = cfg["interface"]["k_factor"]
+    record["interface_law"] = cfg["interface"]["law"]
+    record["elastomer_model"] = cfg["elastomer"]["model"]
+    write_json(out_json, record)
+    return record
+
+
+def gather_table(records: list[dict], out_csv) -> "pd.DataFrame":
+    """The cell database: one line per grid point, sorted by ``(H/L, delta1/L)``."""
+    import pandas as pd
+
+    from .logs import write_csv
+
+    cols = ["H_over_L", "delta1_over_L", "eps_z", "eps_phi", "gamma", "converged", "reason", "load_reached",
+            "newton_iterations", "load_steps", "cutbacks", "unknowns", "k_factor", "interface_law", "elastomer_model"]
+    frame = pd.DataFrame([{c: r.get(c) for c in cols} for r in records]).sort_values(["H_over_L", "delta1_over_L"])
+    write_csv(out_csv, frame)
+    return frame

@@ -97,27 +97,28 @@ class Term:
     ``idx`` (n_p, n_el): the unknowns of each element (``N``, one past the last
     unknown, for a fixed zero); ``G`` (n_p, c, n_el, n_qp); ``dx`` (n_el, n_qp);
     ``density(eps) -> (f, f', f'')`` on ``eps`` of shape (c, n_el, n_qp).
+    Stored element-major, ``idx[e, p]`` and ``G[e, q, p, c]``, so the element
+    matrices come out contiguous.
     """
 
     def __init__(self, idx: np.ndarray, G: np.ndarray, dx: np.ndarray, density: Callable, name: str = ""):
-        self.idx, self.G, self.dx, self.density, self.name = idx, G, dx, density, name
+        self.idx = np.ascontiguousarray(idx.T)
+        self.G = np.ascontiguousarray(np.moveaxis(G, (2, 3), (0, 1)))
+        self.dx, self.density, self.name = dx, density, name
 
     def strain(self, z_ext: np.ndarray) -> np.ndarray:
         """``eps`` (c, n_el, n_qp) at the quadrature points."""
-        return np.einsum("pe,pceq->ceq", z_ext[self.idx], self.G, optimize=True)
+        return np.einsum("ep,eqpc->ceq", z_ext[self.idx], self.G, optimize=True)
 
     def energy(self, z_ext: np.ndarray) -> float:
         f = self.density(self.strain(z_ext), order=0)
         return float(np.sum(f * self.dx))
 
     def assemble(self, z_ext: np.ndarray):
-        """``(Pi, r_e (n_p, n_el), K_e (n_p, n_p, n_el))``."""
+        """``(Pi, r_e (n_el, n_p), K_e (n_el, n_p, n_p))``."""
         f, df, ddf = self.density(self.strain(z_ext), order=2)
-        G = np.moveaxis(self.G, (2, 3), (0, 1))  # (e, q, p, c)
-        w = self.dx[..., None]
-        r = np.einsum("eqpc,ceq->pe", G, df * self.dx, optimize=True)
-        H = np.moveaxis(ddf, (2, 3), (0, 1)) * w[..., None]  # (e, q, c, c)
-        K = np.einsum("eqpc,eqcd,eqsd->pse", G, H, G, optimize=True)
+        r = np.einsum("eqpc,ceq->ep", self.G, df * self.dx, optimize=True)
+        K = np.einsum("eqpc,cdeq,eqsd->eps", self.G, ddf * self.dx, self.G, optimize=True)
         return float(np.sum(f * self.dx)), r, K
 
 
@@ -126,41 +127,35 @@ class Assembler:
 
     def __init__(self, terms: list[Term], n: int):
         self.terms, self.n = terms, n
-        rows, cols, owners = [], [], []
+        lins = []
         for t in terms:
-            P, E = t.idx.shape
-            r = np.broadcast_to(t.idx[:, None, :], (P, P, E)).ravel()
-            c = np.broadcast_to(t.idx[None, :, :], (P, P, E)).ravel()
-            rows.append(r)
-            cols.append(c)
-        rows, cols = np.concatenate(rows), np.concatenate(cols)
-        keep = (rows < n) & (cols < n)
-        lin = rows[keep] * n + cols[keep]
-        uniq, inverse = np.unique(lin, return_inverse=True)
-        self._keep, self._pos = keep, inverse
+            E, P = t.idx.shape
+            r = np.broadcast_to(t.idx[:, :, None], (E, P, P))
+            c = np.broadcast_to(t.idx[:, None, :], (E, P, P))
+            lins.append(np.where((r < n) & (c < n), r * n + c, -1))
+        uniq = np.unique(np.concatenate([x.ravel() for x in lins]))
+        uniq = uniq[uniq >= 0]
         self._nnz = uniq.size
+        # position of every element-matrix entry in the CSR data; fixed entries go to a trash slot
+        self._pos = [np.where(x >= 0, np.searchsorted(uniq, x), self._nnz).ravel() for x in lins]
         ur, uc = np.divmod(uniq, n)
-        indptr = np.searchsorted(ur, np.arange(n + 1))
-        self._indptr, self._indices = indptr, uc
-
-    def extend(self, z: np.ndarray) -> np.ndarray:
-        return np.append(z, 0.0)
+        self._indptr = np.searchsorted(ur, np.arange(n + 1))
+        self._indices = uc
 
     def energy(self, z: np.ndarray) -> float:
-        ze = self.extend(z)
+        ze = np.append(z, 0.0)
         return sum(t.energy(ze) for t in self.terms)
 
     def assemble(self, z: np.ndarray):
         """``(Pi, r, K)`` of the sum of the terms at ``z``."""
-        ze = self.extend(z)
-        Pi, r, vals = 0.0, np.zeros(self.n + 1), []
-        for t in self.terms:
+        ze = np.append(z, 0.0)
+        Pi, r, data = 0.0, np.zeros(self.n + 1), np.zeros(self._nnz + 1)
+        for t, pos in zip(self.terms, self._pos):
             e, re, Ke = t.assemble(ze)
             Pi += e
-            np.add.at(r, t.idx.ravel(), re.ravel())
-            vals.append(Ke.ravel())
-        data = np.bincount(self._pos, weights=np.concatenate(vals)[self._keep], minlength=self._nnz)
-        K = sp.csr_matrix((data, self._indices, self._indptr), shape=(self.n, self.n))
+            r += np.bincount(t.idx.ravel(), weights=re.ravel(), minlength=self.n + 1)
+            data += np.bincount(pos, weights=Ke.ravel(), minlength=self._nnz + 1)
+        K = sp.csr_matrix((data[: self._nnz], self._indices, self._indptr), shape=(self.n, self.n))
         return Pi, r[: self.n], K
 
 

@@ -23,6 +23,7 @@ def log_to(path: str | os.PathLike | None):
         handler = logging.FileHandler(path, mode="w")
     handler.setFormatter(logging.Formatter("%(asctime)s %(name)s %(message)s"))
     log.addHandler(handler)
+    logging.getLogger("skfem").setLevel(logging.WARNING)
     old = log.level
     log.setLevel(logging.INFO)
     try:
@@ -42,6 +43,7 @@ def atomic_path(path: str | os.PathLike):
     os.close(fd)
     try:
         yield Path(tmp)
+        os.chmod(tmp, 0o644)
         os.replace(tmp, path)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):

@@ -59,7 +59,7 @@ class PathResult:
     timing: dict = field(default_factory=lambda: {"assemble_s": 0.0, "solve_s": 0.0, "line_search_s": 0.0})
 
 
-def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict):
+def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict, solver):
     """Solve one load step from ``z``; returns ``(converged, z, iterations, residual, reason)``."""
     scale = problem.force_scale
     rnorm = np.inf
@@ -73,7 +73,7 @@ def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict)
             return False, z, it, rnorm, "non-finite energy or residual"
         if rnorm <= s.rtol * scale:
             return True, z, it - 1, rnorm, ""
-        p = linsolve.solve(K, -r, s.linear_solver)
+        p = solver(K, -r)
         t2 = time.perf_counter()
         timing["solve_s"] += t2 - t1
         slope = float(r @ p)
@@ -100,6 +100,7 @@ def solve_path(problem, z0: np.ndarray, s: NewtonSettings, describe=None) -> Pat
     z, lam, dlam = z0.copy(), 0.0, 1.0 / s.load_steps
     prev: tuple[float, np.ndarray] | None = None
     out = PathResult(z=z, converged=False, load=0.0)
+    solver = linsolve.DirectSolver(s.linear_solver)
     while lam < 1.0 - 1e-12:
         target = min(1.0, lam + dlam)
         starts = [z]
@@ -108,7 +109,7 @@ def solve_path(problem, z0: np.ndarray, s: NewtonSettings, describe=None) -> Pat
             if np.isfinite(problem.energy(guess, target)):
                 starts.insert(0, guess)
         for start in starts:
-            ok, z_new, its, res, reason = newton(problem, start, target, s, out.timing)
+            ok, z_new, its, res, reason = newton(problem, start, target, s, out.timing, solver)
             out.iterations += its
             if ok:
                 break

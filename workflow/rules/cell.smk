@@ -1,1 +1,114 @@
-# Unit-cell FE database (Fig. 2a): mesh -> cell solve per grid point -> table.
+# Unit-cell FE database (Fig. 2a): mesh -> one cell solve per grid point -> table -> figures.
+CELL_TAGS = [kconfig.point_tag(H, d) for H in config["cell_grid"]["H_over_L"] for d in config["cell_grid"]["delta1_over_L"]]
+FIELD_TAGS = [kconfig.point_tag(H, d) for H, d in config["cell_grid"]["fields_for"]]
+
+wildcard_constraints:
+    H=r"\d+\.\d{3}",
+    d=r"\d+\.\d{3}",
+
+
+rule cell_mesh:
+    output:
+        temp(f"{OUT}/meshes/cell_H{{H}}_d{{d}}.npz"),
+    log:
+        f"{OUT}/logs/cell_mesh/H{{H}}_d{{d}}.log",
+    benchmark:
+        f"{OUT}/benchmarks/cell_mesh/H{{H}}_d{{d}}.tsv"
+    params:
+        cfg=section("geometry", "mesh"),
+    run:
+        kw.cell_mesh(input, output, params, wildcards, log)
+
+
+rule cell_point:
+    input:
+        f"{OUT}/meshes/cell_H{{H}}_d{{d}}.npz",
+    output:
+        f"{OUT}/cells/cell_H{{H}}_d{{d}}.json",
+    log:
+        f"{OUT}/logs/cell_point/H{{H}}_d{{d}}.log",
+    benchmark:
+        f"{OUT}/benchmarks/cell_point/H{{H}}_d{{d}}.tsv"
+    params:
+        cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver"),
+    threads: 1
+    run:
+        kw.cell_point(input, output, params, wildcards, log)
+
+
+rule cell_field:
+    input:
+        f"{OUT}/meshes/cell_H{{H}}_d{{d}}.npz",
+    output:
+        vtu=f"{OUT}/fields/cell_H{{H}}_d{{d}}.vtu",
+        json=f"{OUT}/fields/cell_H{{H}}_d{{d}}.json",
+    log:
+        f"{OUT}/logs/cell_field/H{{H}}_d{{d}}.log",
+    benchmark:
+        f"{OUT}/benchmarks/cell_field/H{{H}}_d{{d}}.tsv"
+    params:
+        cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver"),
+    run:
+        kw.cell_field(input, output, params, wildcards, log)
+
+
+rule cell_table:
+    input:
+        expand(f"{OUT}/cells/cell_{{tag}}.json", tag=CELL_TAGS),
+    output:
+        csv=f"{OUT}/tables/cell_strains.csv",
+    log:
+        f"{OUT}/logs/cell_table.log",
+    benchmark:
+        f"{OUT}/benchmarks/cell_table.tsv"
+    run:
+        kw.cell_table(input, output, params, wildcards, log)
+
+
+rule fig2a:
+    input:
+        f"{OUT}/tables/cell_strains.csv",
+    output:
+        png=f"{OUT}/figures/fig2a_cell_strains.png",
+        pdf=f"{OUT}/figures/fig2a_cell_strains.pdf",
+    log:
+        f"{OUT}/logs/fig2a.log",
+    benchmark:
+        f"{OUT}/benchmarks/fig2a.tsv"
+    run:
+        kw.fig2a(input, output, params, wildcards, log)
+
+
+rule geometry_figure:
+    output:
+        png=f"{OUT}/figures/geometry.png",
+        pdf=f"{OUT}/figures/geometry.pdf",
+    log:
+        f"{OUT}/logs/geometry_figure.log",
+    benchmark:
+        f"{OUT}/benchmarks/geometry_figure.tsv"
+    params:
+        cfg=section("geometry", "mesh"),
+    run:
+        kw.geometry_figure(input, output, params, wildcards, log)
+
+
+rule mesh_convergence:
+    output:
+        csv=f"{OUT}/tables/mesh_convergence.csv",
+    log:
+        f"{OUT}/logs/mesh_convergence.log",
+    benchmark:
+        f"{OUT}/benchmarks/mesh_convergence.tsv"
+    params:
+        cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "mesh_convergence"),
+    run:
+        kw.mesh_convergence(input, output, params, wildcards, log)
+
+
+ALL_TARGETS += [
+    f"{OUT}/tables/mesh_convergence.csv",
+    f"{OUT}/tables/cell_strains.csv",
+    f"{OUT}/figures/fig2a_cell_strains.png",
+    f"{OUT}/figures/geometry.png",
+] + expand(f"{OUT}/fields/cell_{{tag}}.vtu", tag=FIELD_TAGS)

@@ -4,8 +4,8 @@ description: >
   Unknown keys are refused at every level.
 type: object
 additionalProperties: false
-required: [out_dir, geometry, plastic, elastomer, interface, load, mesh, solver, cell_grid,
-           k_sensitivity, calibration, ring, strip]
+required: [out_dir, geometry, plastic, elastomer, interface, load, mesh, mesh_convergence, solver, cell_grid,
+           k_sensitivity, calibration, ring, strip, designs]
 
 $defs:
   H_over_L:
@@ -87,6 +87,22 @@ properties:
       size_slit_mm: {type: number, minimum: 0.005, maximum: 5, description: "element size in and around the slits, mm"}
       size_panel_mm: {type: number, minimum: 0.005, maximum: 20, description: "element size in the middle of the panels, mm"}
       size_hinge_mm: {type: number, minimum: 0.005, maximum: 5, description: "element size at the hinges, mm"}
+
+  mesh_convergence:
+    type: object
+    additionalProperties: false
+    required: [cells, factors]
+    properties:
+      cells:
+        type: array
+        minItems: 1
+        items: {$ref: "#/$defs/cell_point"}
+        description: cells [H/L, delta1/L] of the mesh-convergence study
+      factors:
+        type: array
+        minItems: 2
+        items: {type: number, minimum: 0.1, maximum: 10}
+        description: factors on every mesh size (1 = the default mesh)
 
   solver:
     type: object
@@ -178,8 +194,12 @@ properties:
   strip:
     type: object
     additionalProperties: false
-    required: [worked_example]
+    required: [worked_example, Jm_sensitivity]
     properties:
+      Jm_sensitivity:
+        type: array
+        items: {type: number, exclusiveMinimum: 0, maximum: 1000}
+        description: Gent locking parameters at which the worked example's eps_phi_e is reported (sensitivity to Jm)
       worked_example:
         type: object
         additionalProperties: false
@@ -194,3 +214,66 @@ properties:
           eps_phi: {type: number, exclusiveMinimum: 0, maximum: 5, description: "hoop strain of the kirigami cell"}
           eps_tot: {type: number, exclusiveMinimum: 0, maximum: 20, description: "hoop strain wanted of the cell with a strip removed"}
           delta1_over_L: {$ref: "#/$defs/delta1_over_L"}
+
+  designs:
+    type: object
+    additionalProperties: false
+    required: [jar, hook, optimisers, resolution]
+    description: inverse design (Eqs. 1-6); every key but optimisers and resolution is a design (rule design)
+    properties:
+      jar: &design
+        type: object
+        additionalProperties: false
+        required: [target, kind, rows, n_phi]
+        description: one design, its target and its resolution
+        properties:
+          target: {type: string, minLength: 1, description: "target CSV (r,z profile or x,z path, mm), relative to the project"}
+          kind: {enum: [axisymmetric, path], description: "axisymmetric: Eq. 1 on the cell table; path: Eq. 4 on the ring table"}
+          rows: {type: integer, minimum: 1, maximum: 500, description: "kirigami rows n_z"}
+          n_phi: {type: integer, minimum: 3, maximum: 500, description: "cells around n_phi (a path design: ring.n_cells)"}
+      hook: *design
+      optimisers:
+        type: object
+        additionalProperties: false
+        required: [methods, seed, nelder_mead_maxiter, lbfgsb_starts, lbfgsb_maxiter, de_maxiter, de_popsize, log_every]
+        description: optimisers run on every design's objective (nelder-mead is the paper's baseline)
+        properties:
+          methods:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {enum: [nelder-mead, lbfgsb-multistart, differential-evolution]}
+            description: optimisers to run and compare
+          seed: {type: integer, minimum: 0, description: "seed of the random starts and of differential evolution"}
+          nelder_mead_maxiter: {type: integer, minimum: 1, maximum: 10000000, description: "Nelder-Mead iterations"}
+          lbfgsb_starts: {type: integer, minimum: 1, maximum: 1000, description: "L-BFGS-B starts (the common start plus random ones)"}
+          lbfgsb_maxiter: {type: integer, minimum: 1, maximum: 1000000, description: "L-BFGS-B iterations per start (and of the DE polish)"}
+          de_maxiter: {type: integer, minimum: 1, maximum: 1000000, description: "differential-evolution generations"}
+          de_popsize: {type: integer, minimum: 2, maximum: 1000, description: "differential-evolution population per variable"}
+          log_every: {type: integer, minimum: 1, maximum: 10000000, description: "iterations between progress lines in the log"}
+      resolution:
+        type: object
+        additionalProperties: false
+        required: [design, n_z, n_phi, methods, lbfgsb_starts]
+        description: jar mismatch over a grid of rows x cells around (Fig. S12), target scaled with R
+        properties:
+          design: {type: string, minLength: 1, description: "the axisymmetric design whose target is used"}
+          n_z:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: integer, minimum: 1, maximum: 500}
+            description: numbers of rows
+          n_phi:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {type: integer, minimum: 3, maximum: 500}
+            description: numbers of cells around
+          methods:
+            type: array
+            minItems: 1
+            uniqueItems: true
+            items: {enum: [nelder-mead, lbfgsb-multistart, differential-evolution]}
+            description: optimisers per grid point (the best is kept)
+          lbfgsb_starts: {type: integer, minimum: 1, maximum: 1000, description: "L-BFGS-B starts per grid point"}

@@ -1,0 +1,19 @@
+"""Wall time of one ring solve (8 cells, one stiff) at the default mesh."""
+
+from kirigami import ring
+
+from .common import default_config, record, timed
+
+
+def main(d1_over_L: float = 0.04) -> dict:
+    cfg = default_config()
+    t, rec = timed(ring.solve_ring, cfg, d1_over_L)
+    out = {"ring_solve_s": t, "ring_solve_unknowns": rec["unknowns"], "ring_solve_newton_iterations": rec["newton_iterations"],
+           "ring_solve_delta1_over_L": d1_over_L}
+    print(f"ring solve d={d1_over_L}: {t:.1f} s ({rec['unknowns']} unknowns, {rec['newton_iterations']} Newton iterations)")
+    record(out)
+    return out
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,96 @@
+# Interface stiffness: strains of reference cells against the factor on k (both laws),
+# and the optional calibration of k to the paper's headline point with its fitted database.
+
+KS = config["k_sensitivity"]
+K_POINTS = [(law, f"{k:g}", kconfig.point_tag(H, d)) for law in KS["laws"] for k in KS["factors"] for H, d in KS["cells"]]
+CAL = config["calibration"]
+CAL_TAG = kconfig.point_tag(CAL["H_over_L"], CAL["delta1_over_L"])
+
+wildcard_constraints:
+    law="linear|gent",
+    k=r"[0-9.e+-]+",
+
+
+rule k_sensitivity_point:
+    input:
+        f"{OUT}/meshes/cell_H{{H}}_d{{d}}.npz",
+    output:
+        f"{OUT}/k_sensitivity/{{law}}_k{{k}}_H{{H}}_d{{d}}.json",
+    log:
+        f"{OUT}/logs/k_sensitivity/{{law}}_k{{k}}_H{{H}}_d{{d}}.log",
+    benchmark:
+        f"{OUT}/benchmarks/k_sensitivity/{{law}}_k{{k}}_H{{H}}_d{{d}}.tsv"
+    params:
+        cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver"),
+    threads: 1
+    run:
+        kw.k_sensitivity_point(input, output, params, wildcards, log)
+
+
+rule k_sensitivity:
+    input:
+        [f"{OUT}/k_sensitivity/{law}_k{k}_{tag}.json" for law, k, tag in K_POINTS],
+    output:
+        csv=f"{OUT}/tables/k_sensitivity.csv",
+        png=f"{OUT}/figures/k_sensitivity.png",
+        pdf=f"{OUT}/figures/k_sensitivity.pdf",
+    log:
+        f"{OUT}/logs/k_sensitivity.log",
+    benchmark:
+        f"{OUT}/benchmarks/k_sensitivity.tsv"
+    run:
+        kw.k_sensitivity(input, output, params, wildcards, log)
+
+
+rule k_calibration:
+    input:
+        f"{OUT}/meshes/cell_{CAL_TAG}.npz",
+    output:
+        f"{OUT}/tables/k_calibration.json",
+    log:
+        f"{OUT}/logs/k_calibration.log",
+    benchmark:
+        f"{OUT}/benchmarks/k_calibration.tsv"
+    params:
+        cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver", "calibration"),
+    run:
+        kw.k_calibration(input, output, params, wildcards, log)
+
+
+rule cell_point_fitted:
+    input:
+        mesh=f"{OUT}/meshes/cell_H{{H}}_d{{d}}.npz",
+        fit=f"{OUT}/tables/k_calibration.json",
+    output:
+        f"{OUT}/cells_fitted/cell_H{{H}}_d{{d}}.json",
+    log:
+        f"{OUT}/logs/cell_point_fitted/H{{H}}_d{{d}}.log",
+    benchmark:
+        f"{OUT}/benchmarks/cell_point_fitted/H{{H}}_d{{d}}.tsv"
+    params:
+        cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver"),
+    threads: 1
+    run:
+        kw.cell_point_fitted(input, output, params, wildcards, log)
+
+
+rule cell_table_fitted:
+    input:
+        expand(f"{OUT}/cells_fitted/cell_{{tag}}.json", tag=CELL_TAGS),
+    output:
+        csv=f"{OUT}/tables/cell_strains_fitted.csv",
+        png=f"{OUT}/figures/fig2a_cell_strains_fitted.png",
+        pdf=f"{OUT}/figures/fig2a_cell_strains_fitted.pdf",
+    log:
+        f"{OUT}/logs/cell_table_fitted.log",
+    benchmark:
+        f"{OUT}/benchmarks/cell_table_fitted.tsv"
+    params:
+        title_suffix=" (k fitted)",
+    run:
+        kw.cell_table(input, output, params, wildcards, log)
+
+
+ALL_TARGETS += [f"{OUT}/tables/k_sensitivity.csv"]
+if CAL["enabled"]:
+    ALL_TARGETS += [f"{OUT}/tables/cell_strains_fitted.csv"]
