@@ -10,6 +10,10 @@ configfile: "config.yaml"
 
 include: "workflow/rules/common.smk"
 include: "workflow/rules/cell.smk"
+include: "workflow/rules/sensitivity.smk"
+include: "workflow/rules/ring.smk"
+include: "workflow/rules/strip.smk"
+include: "workflow/rules/design.smk"
 
 
 rule all:

@@ -120,3 +120,22 @@ def ring_table(input, output, params, wildcards, log):
     with log_to(log[0]):
         ring.gather_table(_records(input.rings), input.cells, params.H_over_L, output.csv)
         fig.plot_ring(output.csv, output.png, output.pdf)
+
+
+def design(input, output, params, wildcards, log):
+    from pathlib import Path
+
+    from . import design as kdesign
+
+    spec = params.spec
+    with log_to(log[0]):
+        kdesign.run_design(wildcards.name, input.target, spec["kind"], spec["rows"], spec["n_phi"], params.cfg,
+                           Path(output.design).parent, output.png[: -len(".png")], input.cell_table,
+                           input.get("ring_table"))
+
+
+def jar_resolution(input, output, params, wildcards, log):
+    from . import design as kdesign
+
+    with log_to(log[0]):
+        kdesign.resolution_study(input.target, input.cell_table, params.cfg, output.csv, output.png[: -len(".png")])

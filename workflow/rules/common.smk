@@ -20,3 +20,15 @@ ALL_TARGETS = []
 def section(*keys):
     """A plain copy of config sections, used as params so a change reruns the rule."""
     return {k: kconfig.as_plain(config[k]) for k in keys}
+
+
+DESIGNS = [k for k in config["designs"] if k not in ("optimisers", "resolution")]
+
+
+def design_inputs(wildcards):
+    """The target and the tables a design reads: the cell table always (a path's tube radius), the ring for a path."""
+    spec = config["designs"][wildcards.name]
+    inputs = {"target": spec["target"], "cell_table": f"{OUT}/tables/cell_strains.csv"}
+    if spec["kind"] == "path":
+        inputs["ring_table"] = f"{OUT}/tables/ring.csv"
+    return inputs

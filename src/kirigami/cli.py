@@ -1,0 +1,142 @@
+"""Command line of the study: ``kirigami <subcommand> ...``.
+
+Subcommands are registered in :data:`SUBCOMMANDS` (name -> (add_arguments,
+run)); each ``run(args)`` returns the exit status.  Errors a user can fix
+(a malformed target, a missing table, an impossible request) print one
+clear line and exit with status 2.
+
+``kirigami design --target FILE --kind axisymmetric|path --rows N --n-phi M --out DIR``
+runs the same code as the workflow's ``design`` rule
+(:func:`kirigami.design.run_design`) on a user's own target and writes the
+same outputs into ``DIR``: ``design.csv``, ``summary.json``,
+``cut_pattern.svg``, ``shape.vtp`` and the figure ``<name>.png``/``.pdf``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+from typing import Callable
+
+from .config import ROOT, ConfigError
+from .geometry import GeometryError
+from .logs import log_to
+
+
+class UsageError(ValueError):
+    """A command-line request that cannot run; the message says why."""
+
+
+def _positive_int(minimum: int):
+    def parse(text: str) -> int:
+        try:
+            v = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+        if v < minimum:
+            raise argparse.ArgumentTypeError(f"{v} is below the minimum {minimum}")
+        return v
+    return parse
+
+
+def _default_config() -> Path:
+    here = Path("config.yaml")
+    return here if here.is_file() else ROOT / "config.yaml"
+
+
+def _existing_file(path: str | Path | None, what: str) -> Path | None:
+    if path is None:
+        return None
+    p = Path(path)
+    if not p.is_file():
+        raise UsageError(f"{what} {p} does not exist")
+    return p
+
+
+# --------------------------------------------------------------------------- design
+
+
+def add_design_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--target", required=True, help="target CSV: 'r,z' profile (axisymmetric) or 'x,z' path, mm")
+    p.add_argument("--kind", required=True, choices=["axisymmetric", "path"],
+                   help="axisymmetric: Eq. 1 with the cell table; path: Eq. 4 with the ring table")
+    p.add_argument("--rows", required=True, type=_positive_int(1), help="number of kirigami rows n_z (>= 1)")
+    p.add_argument("--n-phi", required=True, type=_positive_int(3), dest="n_phi",
+                   help="cells around n_phi (>= 3; a path design needs the ring's n_cells)")
+    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--cell-table", help="cell strain table (default: <out_dir>/tables/cell_strains.csv of the config)")
+    p.add_argument("--ring-table", help="ring table (default: <out_dir>/tables/ring.csv of the config; path only)")
+    p.add_argument("--config", help="config YAML (default: ./config.yaml, else the project's)")
+    p.add_argument("--name", help="design name (default: the target file's stem)")
+    p.add_argument("--methods", help="comma-separated optimisers (default: the config's designs.optimisers.methods)")
+    p.add_argument("--log", help="log file (default: standard error)")
+
+
+def run_design_command(args: argparse.Namespace) -> int:
+    from . import config as kconfig
+    from .design import METHODS, run_design
+
+    cfg = kconfig.load(args.config or _default_config())
+    target = _existing_file(args.target, "target file")
+    tables = Path(cfg["out_dir"]) / "tables"
+    cell = Path(args.cell_table) if args.cell_table else tables / "cell_strains.csv"
+    ring = Path(args.ring_table) if args.ring_table else tables / "ring.csv"
+    if args.kind == "axisymmetric":
+        cell = _existing_file(cell, "cell table (--cell-table)")
+        ring = None
+    else:
+        ring = _existing_file(ring, "ring table (--ring-table)")
+        # the cell table only sets the tube's radius of a path design: optional
+        cell = cell if cell.is_file() else None
+        if args.n_phi != cfg["ring"]["n_cells"]:
+            raise UsageError(f"--n-phi {args.n_phi}: a path design uses the ring table of ring.n_cells = "
+                             f"{cfg['ring']['n_cells']} cells; pass --n-phi {cfg['ring']['n_cells']}")
+    if args.methods:
+        methods = [m.strip() for m in args.methods.split(",") if m.strip()]
+        unknown = [m for m in methods if m not in METHODS]
+        if unknown or not methods:
+            raise UsageError(f"--methods {args.methods}: known optimisers are {', '.join(METHODS)}")
+        cfg["designs"]["optimisers"]["methods"] = methods
+    out = Path(args.out)
+    name = args.name or target.stem
+    with log_to(args.log):
+        design = run_design(name, target, args.kind, args.rows, args.n_phi, cfg, out, out / name,
+                            cell_table=cell, ring_table=ring)
+    objs = ", ".join(f"{k} {r.objective:.4g}" for k, r in design.runs.items())
+    print(f"design {name}: kept {design.best}; objectives (mm): {objs}; outputs in {out}")
+    return 0
+
+
+# --------------------------------------------------------------------------- entry point
+
+SUBCOMMANDS: dict[str, tuple[Callable[[argparse.ArgumentParser], None], Callable[[argparse.Namespace], int], str]] = {
+    "design": (add_design_arguments, run_design_command,
+               "inverse design of a target shape: optimised rows, cut file, predicted shape"),
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="kirigami", description="Kirigami inflatables (Jin et al., Adv. Mater. 2020)")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="command")
+    for name, (add, _, help_) in SUBCOMMANDS.items():
+        add(sub.add_parser(name, help=help_, description=help_))
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    from .design import DesignError
+    from .tables import TableError
+    from .targets import TargetError
+
+    try:
+        return SUBCOMMANDS[args.command][1](args)
+    except (UsageError, ConfigError, TargetError, TableError, DesignError, GeometryError) as e:
+        print(f"kirigami {args.command}: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,146 @@
+"""Target shapes of the inverse design: loading and validation.
+
+A target is a CSV polyline in mm, ``#`` lines are comments (the note of how
+the file was made), the first other line is the header:
+
+* ``axisymmetric`` (Eq. 1): the profile ``A`` of a surface of revolution,
+  columns ``r, z``; ``r > 0`` everywhere, ``z`` starts at 0 (the balloon's
+  base) and increases strictly, so the profile is a function ``r(z)``.  Its
+  height is ``H_A = z_last``.
+* ``path`` (Eq. 4): the planar centre line ``P`` of a bending balloon,
+  columns ``x, z``; it starts at ``(0, 0)`` (the base, where the forward model
+  starts heading along ``+z``) and has no repeated consecutive points.  Its
+  length ``L_P`` is the polyline's.
+
+Anything else is refused with a :class:`TargetError` naming the file and the
+line.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+KINDS = ("axisymmetric", "path")
+COLUMNS = {"axisymmetric": ("r", "z"), "path": ("x", "z")}
+MIN_POINTS = 2
+
+
+class TargetError(ValueError):
+    """A target file that cannot be used; the message names the file and line."""
+
+
+@dataclass(frozen=True)
+class Target:
+    """A target polyline ``points[k] = (r_k, z_k)`` or ``(x_k, z_k)`` in mm."""
+
+    kind: str
+    points: np.ndarray
+    source: str = ""
+
+    @property
+    def height(self) -> float:
+        """``H_A``: the profile's height (its last ``z``, the base being at 0)."""
+        return float(self.points[-1, 1] - self.points[0, 1])
+
+    @property
+    def length(self) -> float:
+        """``L_P``: the polyline's length."""
+        return float(np.sum(np.hypot(*np.diff(self.points, axis=0).T)))
+
+    def max_curvature(self) -> float:
+        """Largest curvature of the polyline, 1/mm: turning angle at a vertex over the mean of its two segments."""
+        seg = np.diff(self.points, axis=0)
+        if len(seg) < 2:
+            return 0.0
+        ang = np.unwrap(np.arctan2(seg[:, 0], seg[:, 1]))
+        ds = np.hypot(*seg.T)
+        return float(np.max(np.abs(np.diff(ang)) / (0.5 * (ds[1:] + ds[:-1]))))
+
+    def scaled(self, factor: float) -> "Target":
+        """The same shape, every coordinate times ``factor``."""
+        return Target(self.kind, self.points * float(factor), f"{self.source} (scaled x{factor:.6g})")
+
+
+def _fail(path: Path, line: int | None, msg: str) -> None:
+    where = f"target file {path}" + (f", line {line}" if line is not None else "")
+    raise TargetError(f"{where}: {msg}")
+
+
+def load_target(path: str | Path, kind: str) -> Target:
+    """Read and validate the target ``path`` of ``kind`` (``axisymmetric`` or ``path``)."""
+    path = Path(path)
+    if kind not in KINDS:
+        raise TargetError(f"target kind {kind!r} is not one of {', '.join(KINDS)}")
+    if not path.is_file():
+        _fail(path, None, "does not exist (or is not a file)")
+    try:
+        text = path.read_text()
+    except (OSError, UnicodeDecodeError) as e:
+        _fail(path, None, f"cannot be read as text: {e}")
+    want = COLUMNS[kind]
+    header: list[str] | None = None
+    header_line = None
+    rows: list[tuple[int, list[float]]] = []
+    for n, raw in enumerate(text.splitlines(), start=1):
+        line = raw.strip()
+        if not line or line.startswith("#"):
+            continue
+        fields = [f.strip() for f in line.split(",")]
+        if header is None:
+            header, header_line = [f.lower() for f in fields], n
+            missing = [c for c in want if c not in header]
+            extra = [c for c in header if c not in want]
+            if missing or extra or len(header) != len(want):
+                _fail(path, n, f"header {', '.join(fields)!s} must name exactly the columns "
+                      f"{', '.join(want)} of a {kind} target"
+                      + (f" (missing: {', '.join(missing)})" if missing else "")
+                      + (f" (unexpected: {', '.join(extra)})" if extra else ""))
+            continue
+        if len(fields) != len(header):
+            _fail(path, n, f"expected {len(header)} comma-separated values ({', '.join(header)}), got {len(fields)}")
+        values = []
+        for name, f in zip(header, fields):
+            try:
+                v = float(f)
+            except ValueError:
+                _fail(path, n, f"{name} = {f!r} is not a number")
+            if not math.isfinite(v):
+                _fail(path, n, f"{name} = {f} is not finite")
+            values.append(v)
+        rows.append((n, [values[header.index(c)] for c in want]))
+    if header is None:
+        _fail(path, None, f"is empty: it needs a header line '{','.join(want)}' and at least {MIN_POINTS} points")
+    if len(rows) < MIN_POINTS:
+        _fail(path, header_line, f"has {len(rows)} data line(s) after the header; a polyline needs at least {MIN_POINTS}")
+    lines = [n for n, _ in rows]
+    pts = np.array([v for _, v in rows], dtype=float)
+    if kind == "axisymmetric":
+        _check_profile(path, lines, pts)
+    else:
+        _check_path(path, lines, pts)
+    return Target(kind, pts, str(path))
+
+
+def _check_profile(path: Path, lines: list[int], pts: np.ndarray) -> None:
+    r, z = pts.T
+    for k in range(len(r)):
+        if r[k] <= 0:
+            _fail(path, lines[k], f"r = {r[k]:g} must be > 0 (a radius of the surface of revolution)")
+    if z[0] != 0.0:
+        _fail(path, lines[0], f"the profile must start at z = 0 (the balloon's base), not z = {z[0]:g}")
+    for k in range(1, len(z)):
+        if not z[k] > z[k - 1]:
+            _fail(path, lines[k], f"z = {z[k]:g} does not increase (z = {z[k - 1]:g} on line {lines[k - 1]}); "
+                  "an axisymmetric profile must be a function r(z) with z strictly increasing")
+
+
+def _check_path(path: Path, lines: list[int], pts: np.ndarray) -> None:
+    if not np.allclose(pts[0], 0.0, atol=1e-9):
+        _fail(path, lines[0], f"the path must start at (x, z) = (0, 0), the balloon's base, not ({pts[0, 0]:g}, {pts[0, 1]:g})")
+    seg = np.hypot(*np.diff(pts, axis=0).T)
+    for k in np.flatnonzero(seg <= 1e-9):
+        _fail(path, lines[k + 1], f"repeats the point of line {lines[k]}: the path's segments must have positive length")

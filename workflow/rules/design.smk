@@ -1,0 +1,48 @@
+# Inverse design (Eqs. 1-6): target + strain tables -> optimised rows -> design table, cut file, shape, figure.
+
+rule design:
+    input:
+        unpack(design_inputs),
+    output:
+        design=f"{OUT}/designs/{{name}}/design.csv",
+        summary=f"{OUT}/designs/{{name}}/summary.json",
+        pattern=f"{OUT}/designs/{{name}}/cut_pattern.svg",
+        shape=f"{OUT}/designs/{{name}}/shape.vtp",
+        png=f"{OUT}/figures/{{name}}.png",
+        pdf=f"{OUT}/figures/{{name}}.pdf",
+    wildcard_constraints:
+        name="|".join(DESIGNS),
+    log:
+        f"{OUT}/logs/design/{{name}}.log",
+    benchmark:
+        f"{OUT}/benchmarks/design/{{name}}.tsv"
+    params:
+        spec=lambda wc: kconfig.as_plain(config["designs"][wc.name]),
+        cfg=section("geometry", "load", "ring", "designs"),
+    run:
+        kw.design(input, output, params, wildcards, log)
+
+
+rule jar_resolution:
+    input:
+        target=config["designs"][config["designs"]["resolution"]["design"]]["target"],
+        cell_table=f"{OUT}/tables/cell_strains.csv",
+    output:
+        csv=f"{OUT}/tables/jar_resolution.csv",
+        png=f"{OUT}/figures/jar_resolution.png",
+        pdf=f"{OUT}/figures/jar_resolution.pdf",
+    log:
+        f"{OUT}/logs/jar_resolution.log",
+    benchmark:
+        f"{OUT}/benchmarks/jar_resolution.tsv"
+    params:
+        cfg=section("geometry", "load", "ring", "designs"),
+    run:
+        kw.jar_resolution(input, output, params, wildcards, log)
+
+
+ALL_TARGETS += expand(
+    f"{OUT}/designs/{{name}}/{{f}}", name=DESIGNS, f=["design.csv", "summary.json", "cut_pattern.svg", "shape.vtp"]
+)
+ALL_TARGETS += expand(f"{OUT}/figures/{{name}}.{{ext}}", name=DESIGNS, ext=["png", "pdf"])
+ALL_TARGETS += [f"{OUT}/tables/jar_resolution.csv", f"{OUT}/figures/jar_resolution.png"]
