@@ -14,6 +14,9 @@ include: "workflow/rules/sensitivity.smk"
 include: "workflow/rules/ring.smk"
 include: "workflow/rules/strip.smk"
 include: "workflow/rules/design.smk"
+include: "workflow/rules/removal.smk"
+include: "workflow/rules/column.smk"
+include: "workflow/rules/render.smk"
 
 
 rule all:
