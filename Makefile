@@ -8,6 +8,9 @@ SMOKE   := smoke_out
 
 .PHONY: setup reproduce test bench clean-smoke
 
+# constraints.txt pins every package at the version the project is tested with (Linux x86_64,
+# Python 3.11); `make setup` installs through it.  After a deliberate upgrade inside .venv,
+# `make constraints` rewrites it from the venv (pip freeze, without the editable kirigami itself).
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(PY) || python3 -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
@@ -16,11 +19,16 @@ $(STAMP): pyproject.toml constraints.txt
 
 setup: $(STAMP)
 
+.PHONY: constraints
+constraints:
+	$(PY) -m pip freeze --exclude-editable | LC_ALL=C sort > constraints.txt.new
+	mv constraints.txt.new constraints.txt
+
 reproduce: $(STAMP)
 	$(VENV)/bin/snakemake -c2
 
 test: $(STAMP)
-	$(VENV)/bin/pytest -q
+	$(VENV)/bin/pytest -q -n 2
 	$(VENV)/bin/snakemake -n -q
 	rm -rf $(SMOKE)
 	$(VENV)/bin/snakemake -c2 --configfile tests/smoke.yaml --forceall -q

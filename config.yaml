@@ -114,3 +114,52 @@ designs:                    # inverse design (Eqs. 1-6): rules design (one per n
     n_phi: [15, 20, 25, 30]
     methods: [lbfgsb-multistart]
     lbfgsb_starts: 3
+
+balloons:                   # Fig. 1e-g: 20 x 8 balloons predicted from the tables (rule balloon), no optimisation
+  rows: 20                  # rows n_z; cells around and H/L are the ring's (ring.n_cells, ring.H_over_L)
+  delta1_over_L: 0.03       # every soft cell; stiff cells take ring.stiff_delta1_over_L
+  cases:                    # stiff column of row i: floor(first_column + columns_per_row * i) mod n_phi
+    fig1e:
+      figure: Fig. 1e       # identical cells: elongates
+      stiff: false
+    fig1f:
+      figure: Fig. 1f       # one stiff column: bends in a plane
+      stiff: true
+      first_column: 0
+      columns_per_row: 0.0
+    fig1g:
+      figure: Fig. 1g       # stiff cells spread over columns 0..4: bends and twists (non-planar centre line)
+      stiff: true
+      first_column: 0
+      columns_per_row: 0.25
+
+render:                     # pyvista off-screen renders (rule render), one per design with a shape.vtp
+  extra_designs: [squash, calabash]  # more designs/<name>/ folders to render besides designs and balloons (e.g. squash)
+
+removal:                    # removal strategies (Fig. 4c-d, S15-S16, S19): rules squash, calabash, supercell_*
+  strip_rule: paper         # 2 w_e = L/2 - 2 delta1 (paper) | L/2 - 2 delta1 - b (tip_to_tip: stop at the slit tips)
+  reach_fraction: 0.9       # rows whose target hoop strain exceeds this x the table's largest eps_phi get strips
+  max_removed_per_side: 1   # whole cells removed per side (at +-90 deg from the stiff cell) in a neck row
+  constant_w_e_mm: 2.53     # Fig. S16: one strip width for every strip row (the paper's worked example)
+  n_phi: 16                 # cells around of the supercell's pressure (R, eps_phi_e of Eq. 8)
+  squash:
+    target: resources/targets/squash.csv
+    bulb_rows: 16           # Eq. 1 + strips
+    neck_rows: 23           # Eq. 4 (rings of H/L = ring.H_over_L) + removed cells at the tip
+    n_phi: 16               # P = Pbar / R = 10 kPa
+  calabash:
+    target: resources/targets/calabash.csv
+    rows: 20                # Eq. 1 + strips
+    n_phi: 16
+  supercell:                # FE check of Eq. 8 (Fig. S15): cells [H/L, delta1/L], each as intact | cell | pair
+    cells:
+      - [2.0, 0.03]
+      - [1.0, 0.06]
+
+column:                     # FE check of the axisymmetric designs (DESIGN.md section 8): rules column_check, superposition_figure
+  designs: [jar, squash, calabash]  # designs checked: axisymmetric ones of designs, or removal.squash (its bulb) / removal.calabash
+  row_ranges: {}            # optional name: [first, stop) rows of a design to stack (e.g. squash: [0, 16], its bulb)
+  mesh_factor: 1.0          # the column's mesh sizes = this x the cell's (mesh.size_*_mm)
+  top: flat                 # flat: a cap on the top edge, one axial displacement, free to move; free: no condition
+  reference_cells: true     # also solve each row as a periodic cell on the column's mesh (superposition without table interpolation)
+  mesh_factors: {squash: 2.0, calabash: 2.0}  # per design, a mesh_factor replacing the one above (e.g. calabash: 2.0: 20 rows x 2 cells)

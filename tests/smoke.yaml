@@ -1,4 +1,5 @@
 # Coarse end-to-end run of the whole workflow (make test): writes to smoke_out/, never results/.
+# It checks the wiring of every rule, not the numbers: meshes, grids and optimisers are cut down.
 out_dir: smoke_out
 mesh:
   order: 2
@@ -15,13 +16,62 @@ k_sensitivity:
   cells:
     - [0.5, 0.02]
   laws: [linear]
-ring:
-  n_cells: 8
-  H_over_L: 0.5
-  stiff_delta1_over_L: 0.18
-  delta1_over_L: [0.04, 0.18]
-  field_for: 0.04
 mesh_convergence:
   cells:
     - [0.5, 0.18]
   factors: [2.0, 1.0]
+ring:
+  n_cells: 8
+  H_over_L: 0.5
+  stiff_delta1_over_L: 0.18
+  delta1_over_L: [0.02, 0.18]
+  field_for: 0.02
+designs:
+  jar:
+    target: resources/targets/jar.csv
+    kind: axisymmetric
+    rows: 4
+    n_phi: 25
+  hook:
+    target: resources/targets/hook.csv
+    kind: path
+    rows: 10
+    n_phi: 8
+  optimisers:
+    methods: [nelder-mead, lbfgsb-multistart]
+    seed: 20200716
+    nelder_mead_maxiter: 300
+    lbfgsb_starts: 1
+    lbfgsb_maxiter: 50
+    de_maxiter: 5
+    de_popsize: 5
+    log_every: 100
+  resolution:
+    design: jar
+    n_z: [4, 5]
+    n_phi: [25]
+    methods: [lbfgsb-multistart]
+    lbfgsb_starts: 1
+balloons:
+  rows: 4
+  delta1_over_L: 0.02
+removal:
+  squash:
+    target: resources/targets/squash.csv
+    bulb_rows: 4
+    neck_rows: 4
+    n_phi: 16
+  calabash:
+    target: resources/targets/calabash.csv
+    rows: 5
+    n_phi: 16
+  supercell:
+    cells:
+      - [2.0, 0.02]
+column:
+  designs: [jar]
+  row_ranges: {}
+  mesh_factor: 1.0
+  top: flat
+  reference_cells: false
+  mesh_factors: {}

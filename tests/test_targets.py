@@ -8,6 +8,7 @@ import sys
 from pathlib import Path
 
 import numpy as np
+import pandas as pd
 import pytest
 
 from design_tables import fixture_ring
@@ -36,13 +37,14 @@ def test_hook_target_length_and_curvature_are_reachable():
     t = load_target(TARGETS / "hook.csv", "path")
     # 50 rows of H = 6 mm, each h = 6 (1 + eps_z) with eps_z in about [0.05, 0.5]
     assert 50 * 6 * 1.05 < t.length < 50 * 6 * 1.5
-    # the curl: a row of h <= 9 mm turns at most what the fixture ring bends (its dtheta at d = 0.02);
-    # the real check is against the FE ring table, in the design's summary (target.max_turn_per_row_rad)
-    assert t.max_curvature() == pytest.approx(1 / 70.0, rel=0.01)
-    assert 9.0 * t.max_curvature() < fixture_ring(0.02)[1]
+    # the curl: a row bending as hard as the FE ring can (d = 0.02, the study's ring table) is
+    # h = 6 (1 + eps_z) long; the target must not ask it to turn more than that ring's dtheta
+    assert t.max_curvature() == pytest.approx(1 / 105.0, rel=0.01)
+    ring = pd.read_csv(ROOT / "results" / "tables" / "ring.csv").sort_values("delta1_over_L").iloc[0]
+    assert 6.0 * (1 + ring.eps_z) * t.max_curvature() < ring.dtheta_rad
     seg = np.diff(t.points, axis=0)
     ang = np.unwrap(np.arctan2(seg[:, 0], seg[:, 1]))
-    assert abs(ang[-1] - ang[0]) > 0.9 * math.pi  # it is a hook: turns by about 180 degrees
+    assert abs(ang[-1] - ang[0]) > 0.8 * math.pi  # it is a hook: turns by 150 degrees
 
 
 def test_make_targets_reproduces_the_files(tmp_path):

@@ -1,4 +1,4 @@
-"""Make the design targets jar.csv and hook.csv (deterministic; run from anywhere).
+"""Make the design targets jar.csv, hook.csv, squash.csv, calabash.csv (deterministic; run from anywhere).
 
     python resources/targets/make_targets.py [OUT_DIR]     # default: this folder
 
@@ -28,10 +28,63 @@ JAR_KNOTS = [(0.0, 1.12), (20.0, 1.22), (50.0, 1.36), (75.0, 1.32), (98.0, 1.12)
 JAR_POINTS = 57                           # every 2.5 mm
 
 # --- hook: 8 cells around, 50 rows of H = 6 mm ---------------------------------------------------
-HOOK_STRAIGHT = 140.0                     # straight shank, mm
-HOOK_RADIUS = 70.0                        # radius of the curl, mm
-HOOK_TURN = math.pi                       # the curl turns by 180 degrees (a cane / J hook)
+HOOK_STRAIGHT = 60.0                      # straight shank, mm
+HOOK_RADIUS = 105.0                       # radius of the curl, mm
+HOOK_TURN = 5 * math.pi / 6                # the curl turns by 150 degrees (a J hook)
 HOOK_STEP = 2.5                           # spacing of the points along the path, mm
+
+
+# --- squash: 16 cells around, 16 bulb rows (Eq. 1 + strips) and 23 neck rows (Eq. 4 + removed cells) ----
+N_PHI_SQUASH = 16
+R16 = N_PHI_SQUASH * L / (2 * math.pi)    # 30.56 mm
+#   bulb (z mm, r / R): a wide egg, about twice R at its widest (beyond the kirigami's ~1.45 R)
+SQUASH_BULB_KNOTS = [(0.0, 1.35), (18.0, 1.72), (42.0, 1.95), (66.0, 1.92), (92.0, 1.62), (114.0, 1.25),
+                     (130.0, 1.05)]
+SQUASH_BULB_POINTS = 53                   # every 2.5 mm
+SQUASH_NECK_STRAIGHT = 25.0               # straight part of the neck above the bulb, mm
+SQUASH_NECK_RADIUS = 120.0                # radius of the neck's bend, mm (a row of 7.3 mm turns 0.061 rad)
+SQUASH_NECK_ARC = 130.0                   # arc length of the bend, mm (turns 1.083 rad = 62 deg towards +x)
+SQUASH_NECK_R = 1.03                      # tube radius of the neck / R (rows of H/L = 0.5)
+SQUASH_TIP_R = 1.45                       # tube radius at the neck's tip / R: the bulge
+SQUASH_TIP_LENGTH = 28.0                  # the bulge grows over the last 28 mm of the neck
+SQUASH_STEP = 2.5
+
+# --- calabash: 16 cells around, 20 rows (Eq. 1 + strips) ----------------------------------------------
+N_Z_CALABASH = 20
+#   (z mm, r / R): lower bulb (1.9 R, strips), waist (1.15 R), upper bulb (1.55 R, strips), top
+CALABASH_KNOTS = [(0.0, 1.40), (22.0, 1.78), (48.0, 1.90), (76.0, 1.62), (102.0, 1.15), (120.0, 1.18),
+                  (146.0, 1.55), (166.0, 1.52), (186.0, 1.25), (200.0, 1.10)]
+CALABASH_POINTS = 81                      # every 2.5 mm
+
+
+def _smoothstep(t):
+    t = np.clip(t, 0.0, 1.0)
+    return t * t * (3.0 - 2.0 * t)
+
+
+def squash() -> tuple[np.ndarray, np.ndarray]:
+    """``(bulb, neck)``: bulb rows ``(x = 0, z, r)`` and neck rows ``(x, z, r)`` in the balloon's frame."""
+    z, rr = np.array(SQUASH_BULB_KNOTS).T
+    zs = np.linspace(0.0, z[-1], SQUASH_BULB_POINTS)
+    bulb = np.column_stack([np.zeros_like(zs), zs, PchipInterpolator(z, rr * R16)(zs)])
+    z0 = z[-1]
+    n_s = round(SQUASH_NECK_STRAIGHT / SQUASH_STEP)
+    s_straight = np.linspace(0.0, SQUASH_NECK_STRAIGHT, n_s + 1)
+    n_c = round(SQUASH_NECK_ARC / SQUASH_STEP)
+    t = np.linspace(0.0, SQUASH_NECK_ARC / SQUASH_NECK_RADIUS, n_c + 1)[1:]
+    x = np.r_[np.zeros_like(s_straight), SQUASH_NECK_RADIUS * (1 - np.cos(t))]
+    zz = np.r_[z0 + s_straight, z0 + SQUASH_NECK_STRAIGHT + SQUASH_NECK_RADIUS * np.sin(t)]
+    s = np.r_[s_straight, SQUASH_NECK_STRAIGHT + SQUASH_NECK_RADIUS * t]
+    total = s[-1]
+    r = R16 * (SQUASH_NECK_R + (SQUASH_TIP_R - SQUASH_NECK_R)
+               * _smoothstep((s - (total - SQUASH_TIP_LENGTH)) / SQUASH_TIP_LENGTH))
+    return bulb, np.column_stack([x, zz, r])
+
+
+def calabash() -> np.ndarray:
+    z, rr = np.array(CALABASH_KNOTS).T
+    zs = np.linspace(0.0, z[-1], CALABASH_POINTS)
+    return np.column_stack([PchipInterpolator(z, rr * R16)(zs), zs])
 
 
 def jar() -> np.ndarray:
@@ -72,4 +125,27 @@ if __name__ == "__main__":
         f"{HOOK_RADIUS:g} mm turning {math.degrees(HOOK_TURN):g} deg towards +x.",
         f"Length {length:.2f} mm; curvature of the curl 1/{HOOK_RADIUS:g} mm (a row of h = 8 mm turns "
         f"{8 / HOOK_RADIUS:.3f} rad)."])
+    bulb, neck = squash()
+    lines = ["# " + x for x in [
+        "Target of the squash (Eq. 1 bulb + Eq. 4 neck, then removal), mm. Made by make_targets.py in this folder.",
+        "part = bulb: the axisymmetric bulb's profile (x = 0, z, r), z from 0 (base) to the bulb's top;",
+        "part = neck: the neck's planar centre line (x, z) in the same frame, from the bulb's top centre",
+        "(0, z_top of the bulb), with the tube radius r wanted there.",
+        f"Bulb: PCHIP through (z, r/R) = {SQUASH_BULB_KNOTS}, R = {R16:.4f} mm (n_phi = {N_PHI_SQUASH});",
+        f"widest {bulb[:, 2].max() / R16:.3f} R: beyond the kirigami alone, strips must be removed.",
+        f"Neck: straight {SQUASH_NECK_STRAIGHT:g} mm, then an arc of radius {SQUASH_NECK_RADIUS:g} mm and length "
+        f"{SQUASH_NECK_ARC:g} mm towards +x;",
+        f"tube radius {SQUASH_NECK_R:g} R, growing smoothly (smoothstep) to {SQUASH_TIP_R:g} R over the last "
+        f"{SQUASH_TIP_LENGTH:g} mm (the bulge at the tip: removed cells).",
+        "Rows: 16 bulb rows, 23 neck rows of H/L = 0.5, 16 cells around (P = 10 kPa)."]]
+    lines += ["part,x,z,r"] + [f"bulb,{a:.4f},{b:.4f},{c:.4f}" for a, b, c in bulb]
+    lines += [f"neck,{a:.4f},{b:.4f},{c:.4f}" for a, b, c in neck]
+    (out / "squash.csv").write_text("\n".join(lines) + "\n")
+    c = calabash()
+    write(out / "calabash.csv", "r,z", c, [
+        "Target profile of the calabash (axisymmetric, Eq. 1 + strip removal), mm. Made by make_targets.py:",
+        f"PCHIP through (z, r/R) = {CALABASH_KNOTS},",
+        f"R = {R16:.4f} mm; n_phi = {N_PHI_SQUASH} cells around, n_z = {N_Z_CALABASH} rows (P = 10 kPa).",
+        f"Two bulbs ({c[:, 0].max() / R16:.2f} R and 1.55 R, both beyond the kirigami's ~1.45 R) and a waist "
+        f"(1.15 R); height {c[-1, 1]:g} mm."])
     print(f"jar: {len(j)} points, height {j[-1, 1]:g} mm; hook: {len(h)} points, length {length:.2f} mm")

@@ -72,20 +72,21 @@ def strains(problem: SheetProblem, z: np.ndarray) -> dict[str, float]:
     return {"eps_phi": float(m[0] - 1.0), "gamma": float(m[1]), "eps_z": float(m[2] - 1.0)}
 
 
-def solve_cell(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh=None, vtu_path=None) -> dict:
-    """Inflate one cell to ``Pbar``; the result record of the database (strains, path, cost)."""
-    t0 = time.perf_counter()
-    if sheet_mesh is None:
-        sheet_mesh = build_mesh(cfg, H_over_L, d1_over_L)
-    problem = cell_problem(cfg, sheet_mesh)
+def inflate(cfg: dict, problem: SheetProblem, describe, header: dict, setup_s: float, vtu_path=None) -> dict:
+    """Ramp the load to ``Pbar`` on ``problem``: the record a sweep point writes.
+
+    ``header`` (the point's parameters) first, then the outcome (``converged``,
+    ``reason``, ``load_reached``), the cost, the whole load path with the
+    quantities ``describe(z)`` gives at every converged step, and those
+    quantities at full load, or ``None`` for each when the ramp failed.
+    """
     t1 = time.perf_counter()
-    log.info("cell H/L=%.3f delta1/L=%.3f: %d unknowns, %d triangles", H_over_L, d1_over_L, problem.n, sheet_mesh.mesh.t.shape[1])
     settings = NewtonSettings.from_config(cfg["solver"])
-    path = solve_path(problem, problem.z0, settings, describe=lambda z: strains(problem, z))
+    path = solve_path(problem, problem.z0, settings, describe=describe)
     Pbar = cfg["load"]["Pbar_N_per_mm"]
+    keys = list(describe(problem.z0))
     record = {
-        "H_over_L": H_over_L,
-        "delta1_over_L": d1_over_L,
+        **header,
         "converged": path.converged,
         "reason": path.reason,
         "load_reached": path.load,
@@ -93,21 +94,30 @@ def solve_cell(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh=None, vt
         "load_steps": len(path.steps),
         "cutbacks": path.cutbacks,
         "unknowns": problem.n,
-        "triangles": int(sheet_mesh.mesh.t.shape[1]),
+        "triangles": int(problem.sm.mesh.t.shape[1]),
         "linear_solver": linsolve.resolve(settings.linear_solver),
-        "setup_s": t1 - t0,
+        "setup_s": setup_s,
         "solve_s": time.perf_counter() - t1,
         "timing": path.timing,
-        "path": [{"Pbar_N_per_mm": s["load"] * Pbar, "eps_phi": s["eps_phi"], "eps_z": s["eps_z"], "gamma": s["gamma"]} for s in path.steps],
+        "path": [{"Pbar_N_per_mm": s["load"] * Pbar, **{k: s[k] for k in keys}} for s in path.steps],
     }
-    if path.converged:
-        record.update(strains(problem, path.z))
-    else:
-        record.update({"eps_phi": None, "eps_z": None, "gamma": None})
-        log.info("cell H/L=%.3f delta1/L=%.3f FAILED: %s", H_over_L, d1_over_L, path.reason)
+    record.update(describe(path.z) if path.converged else dict.fromkeys(keys))
+    if not path.converged:
+        log.info("%s FAILED: %s", header, path.reason)
     if vtu_path is not None:
         problem.write_vtu(path.z, vtu_path)
     return record
+
+
+def solve_cell(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh=None, vtu_path=None) -> dict:
+    """Inflate one cell to ``Pbar``; the result record of the database (strains, path, cost)."""
+    t0 = time.perf_counter()
+    if sheet_mesh is None:
+        sheet_mesh = build_mesh(cfg, H_over_L, d1_over_L)
+    problem = cell_problem(cfg, sheet_mesh)
+    log.info("cell H/L=%.3f delta1/L=%.3f: %d unknowns, %d triangles", H_over_L, d1_over_L, problem.n, sheet_mesh.mesh.t.shape[1])
+    header = {"H_over_L": H_over_L, "delta1_over_L": d1_over_L}
+    return inflate(cfg, problem, lambda z: strains(problem, z), header, time.perf_counter() - t0, vtu_path)
 
 
 def run_point(cfg: dict, H_over_L: float, d1_over_L: float, mesh_path, out_json, vtu_path=None, k_factor=None) -> dict:
@@ -129,7 +139,7 @@ def run_point(cfg: dict, H_over_L: float, d1_over_L: float, mesh_path, out_json,
     return record
 
 
-def gather_table(records: list[dict], out_csv) -> "pd.DataFrame":
+def gather_table(records: list[dict], out_csv):
     """The cell database: one line per grid point, sorted by ``(H/L, delta1/L)``."""
     import pandas as pd
 

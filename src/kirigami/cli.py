@@ -28,14 +28,17 @@ class UsageError(ValueError):
     """A command-line request that cannot run; the message says why."""
 
 
-def _positive_int(minimum: int):
+def _positive_int(minimum: int, maximum: int = 500):
+    """An integer in ``[minimum, maximum]`` (the config schema's range of the same quantity)."""
     def parse(text: str) -> int:
         try:
             v = int(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not an integer") from None
+            raise argparse.ArgumentTypeError(f"{text!r} is not an integer (allowed: {minimum} to {maximum})") from None
         if v < minimum:
-            raise argparse.ArgumentTypeError(f"{v} is below the minimum {minimum}")
+            raise argparse.ArgumentTypeError(f"{v} is below the minimum {minimum} (allowed: {minimum} to {maximum})")
+        if v > maximum:
+            raise argparse.ArgumentTypeError(f"{v} is above the maximum {maximum} (allowed: {minimum} to {maximum})")
         return v
     return parse
 
@@ -57,6 +60,36 @@ def _existing_file(path: str | Path | None, what: str) -> Path | None:
 # --------------------------------------------------------------------------- design
 
 
+def reach_warnings(kind: str, target_path: Path, rows: int, n_phi: int, cfg: dict, cell: Path | None,
+                   ring: Path | None) -> list[str]:
+    """Check the target against what the tables can reach before optimising (:func:`targets.check_reach`).
+
+    Axisymmetric: radii ``R (1 + eps_phi)`` over the converged cell table and heights ``rows x H (1 + eps_z)``;
+    path: lengths ``rows x H_ring (1 + eps_z)`` over the converged ring table.  Raises
+    :class:`~kirigami.targets.TargetError` for a target entirely out of reach.
+    """
+    import math
+
+    import numpy as np
+
+    from .tables import load_cell_table, load_ring_table
+    from .targets import check_reach, load_target
+
+    L = cfg["geometry"]["L_mm"]
+    target = load_target(target_path, kind)
+    if kind == "axisymmetric":
+        cells = load_cell_table(cell)
+        ok = cells.converged
+        R = n_phi * L / (2 * math.pi)
+        ep = cells.eps_phi[ok]
+        h = (cells.H_over_L[:, None] * L * (1 + cells.eps_z))[ok]
+        return check_reach(target, radius=(R * (1 + ep.min()), R * (1 + ep.max())),
+                           size=(rows * h.min(), rows * h.max()), R=R, L=L)
+    table = load_ring_table(ring, cfg["ring"]["H_over_L"], cfg["ring"]["stiff_delta1_over_L"])
+    h = table.H_over_L * L * (1 + table.eps_z[table.converged])
+    return check_reach(target, size=(rows * float(np.min(h)), rows * float(np.max(h))))
+
+
 def add_design_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--target", required=True, help="target CSV: 'r,z' profile (axisymmetric) or 'x,z' path, mm")
     p.add_argument("--kind", required=True, choices=["axisymmetric", "path"],
@@ -73,9 +106,30 @@ def add_design_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--log", help="log file (default: standard error)")
 
 
+def _staged_design(name: str, target: Path, args: argparse.Namespace, cfg: dict, out: Path, cell, ring):
+    """Run the design into a hidden folder inside ``out`` and move its files into ``out`` only when
+    all are written: an interrupted or failed design leaves the previous outputs whole and consistent."""
+    import os
+    import shutil
+    import tempfile
+
+    from .design import run_design
+
+    out.mkdir(parents=True, exist_ok=True)
+    stage = Path(tempfile.mkdtemp(dir=out, prefix=f".{name}.partial."))
+    try:
+        design = run_design(name, target, args.kind, args.rows, args.n_phi, cfg, stage, stage / name,
+                            cell_table=cell, ring_table=ring)
+        for f in sorted(stage.iterdir()):
+            os.replace(f, out / f.name)
+    finally:
+        shutil.rmtree(stage, ignore_errors=True)
+    return design
+
+
 def run_design_command(args: argparse.Namespace) -> int:
     from . import config as kconfig
-    from .design import METHODS, run_design
+    from .design import METHODS
 
     cfg = kconfig.load(args.config or _default_config())
     target = _existing_file(args.target, "target file")
@@ -99,10 +153,15 @@ def run_design_command(args: argparse.Namespace) -> int:
             raise UsageError(f"--methods {args.methods}: known optimisers are {', '.join(METHODS)}")
         cfg["designs"]["optimisers"]["methods"] = methods
     out = Path(args.out)
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out {out} exists and is not a folder")
     name = args.name or target.stem
-    with log_to(args.log):
-        design = run_design(name, target, args.kind, args.rows, args.n_phi, cfg, out, out / name,
-                            cell_table=cell, ring_table=ring)
+    with log_to(args.log) as log:
+        for w in reach_warnings(args.kind, target, args.rows, args.n_phi, cfg, cell, ring):
+            print(f"kirigami design: warning: {w}", file=sys.stderr)
+            if args.log:
+                log.warning("%s", w)
+        design = _staged_design(name, target, args, cfg, out, cell, ring)
     objs = ", ".join(f"{k} {r.objective:.4g}" for k, r in design.runs.items())
     print(f"design {name}: kept {design.best}; objectives (mm): {objs}; outputs in {out}")
     return 0
@@ -136,6 +195,9 @@ def main(argv: list[str] | None = None) -> int:
     except (UsageError, ConfigError, TargetError, TableError, DesignError, GeometryError) as e:
         print(f"kirigami {args.command}: error: {e}", file=sys.stderr)
         return 2
+    except OSError as e:  # a fault of the machine (permissions, a full disk): no partial output is left
+        print(f"kirigami {args.command}: error: {e}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

@@ -240,3 +240,21 @@ def compact_numbering(n_raw: int, fixed: np.ndarray) -> tuple[np.ndarray, int]:
     perm = np.full(n_raw + 1, n, dtype=np.int64)
     perm[:n_raw][free] = np.arange(n)
     return perm, n
+
+
+class OffsetTerm(Term):
+    """``Pi = int f(eps) dA`` with ``eps = eps0 + sum_p z[idx_p] G_p``: a term with a constant strain part.
+
+    ``eps0`` (c, n_el, n_qp) is what the strain is when every unknown is zero:
+    for a field written as ``F = I + grad u`` (no macro stretch to carry the
+    identity) it is ``I``; for a strip's arc length ``s' = 1 + w'`` it is 1.
+    Otherwise the same as :class:`Term` (and assembled by :class:`Assembler`).
+    """
+
+    def __init__(self, idx: np.ndarray, G: np.ndarray, dx: np.ndarray, eps0: np.ndarray, density: Callable,
+                 name: str = ""):
+        super().__init__(idx, G, dx, density, name)
+        self.eps0 = np.ascontiguousarray(np.broadcast_to(eps0, (G.shape[1], *dx.shape)))
+
+    def strain(self, z_ext: np.ndarray) -> np.ndarray:
+        return self.eps0 + super().strain(z_ext)

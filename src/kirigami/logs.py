@@ -34,17 +34,40 @@ def log_to(path: str | os.PathLike | None):
         log.setLevel(old)
 
 
+def _fsync(path, strict: bool = True) -> None:
+    """Flush a file's (or, ``strict=False``, a folder's: best effort) data to disk, so a rename never
+    lands before the bytes it names."""
+    try:
+        fd = os.open(path, os.O_RDONLY)
+        try:
+            os.fsync(fd)
+        finally:
+            os.close(fd)
+    except OSError:
+        if strict:
+            raise
+
+
 @contextlib.contextmanager
 def atomic_path(path: str | os.PathLike):
-    """Yield a temporary path beside ``path``; rename it onto ``path`` only on success."""
+    """Yield a temporary path beside ``path``; rename it onto ``path`` only on success.
+
+    The temporary file is hidden (``.<name>.<random><suffix>``, the suffix kept so writers that
+    infer the format from it still work), flushed to disk before the rename, and removed on any
+    exception (including ``KeyboardInterrupt`` and the ``SystemExit`` of a SIGTERM handler).  So
+    ``path`` is either the complete new file or untouched.  Only a hard kill (SIGKILL, power loss)
+    between creation and rename can leave the hidden temporary behind; nothing reads it.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=path.suffix)
     os.close(fd)
     try:
         yield Path(tmp)
+        _fsync(tmp)
         os.chmod(tmp, 0o644)
         os.replace(tmp, path)
+        _fsync(path.parent, strict=False)
     except BaseException:
         with contextlib.suppress(FileNotFoundError):
             os.unlink(tmp)

@@ -73,7 +73,13 @@ def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict,
             return False, z, it, rnorm, "non-finite energy or residual"
         if rnorm <= s.rtol * scale:
             return True, z, it - 1, rnorm, ""
-        p = solver(K, -r)
+        try:
+            p = solver(K, -r)
+        except MemoryError:
+            raise
+        except Exception as e:  # a singular or broken tangent (SuperLU, PARDISO): a failed step, not a crash
+            timing["solve_s"] += time.perf_counter() - t1
+            return False, z, it, rnorm, f"linear solve failed ({type(e).__name__}: {e})"
         t2 = time.perf_counter()
         timing["solve_s"] += t2 - t1
         slope = float(r @ p)

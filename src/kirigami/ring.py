@@ -26,10 +26,9 @@ import time
 
 import numpy as np
 
-from . import geometry, linsolve
-from .cell import cylinder_pressure, mesh_sizes
+from . import geometry
+from .cell import cylinder_pressure, inflate, mesh_sizes
 from .logs import write_json
-from .newton import NewtonSettings, solve_path
 from .periodic import Materials, SheetProblem, affine_kinematics
 
 log = logging.getLogger("kirigami")
@@ -87,36 +86,9 @@ def solve_ring(cfg: dict, d1_over_L: float, stiff_at: int = 0, vtu_path=None, **
     sheet = ring_sheet(cfg, d1_over_L, stiff_at=stiff_at, **sheet_kw)
     sm = mesh_sheet(sheet, periodic_y=True, **mesh_sizes(cfg))
     problem = ring_problem(cfg, sm, sheet)
-    t1 = time.perf_counter()
     log.info("ring d=%.3f stiff cell %d: %d unknowns, %d triangles", d1_over_L, stiff_at, problem.n, sm.mesh.t.shape[1])
-    settings = NewtonSettings.from_config(cfg["solver"])
-    path = solve_path(problem, problem.z0, settings, describe=lambda z: ring_strains(problem, sheet, z))
-    Pbar = cfg["load"]["Pbar_N_per_mm"]
-    record = {
-        "delta1_over_L": d1_over_L,
-        "stiff_cell": stiff_at,
-        "converged": path.converged,
-        "reason": path.reason,
-        "load_reached": path.load,
-        "newton_iterations": path.iterations,
-        "load_steps": len(path.steps),
-        "cutbacks": path.cutbacks,
-        "unknowns": problem.n,
-        "triangles": int(sm.mesh.t.shape[1]),
-        "linear_solver": linsolve.resolve(settings.linear_solver),
-        "setup_s": t1 - t0,
-        "solve_s": time.perf_counter() - t1,
-        "timing": path.timing,
-        "path": [{"Pbar_N_per_mm": s["load"] * Pbar, **{k: s[k] for k in ("eps_phi", "eps_z", "gamma", "dtheta_rad")}} for s in path.steps],
-    }
-    if path.converged:
-        record.update(ring_strains(problem, sheet, path.z))
-    else:
-        record.update({"eps_phi": None, "eps_z": None, "gamma": None, "dtheta_rad": None})
-        log.info("ring d=%.3f FAILED: %s", d1_over_L, path.reason)
-    if vtu_path is not None:
-        problem.write_vtu(path.z, vtu_path)
-    return record
+    header = {"delta1_over_L": d1_over_L, "stiff_cell": stiff_at}
+    return inflate(cfg, problem, lambda z: ring_strains(problem, sheet, z), header, time.perf_counter() - t0, vtu_path)
 
 
 def run_point(cfg: dict, d1_over_L: float, out_json, vtu_path=None) -> dict:

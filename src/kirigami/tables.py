@@ -164,6 +164,8 @@ def load_cell_table(path: str | Path) -> CellTable:
     df = df.sort_values(["H_over_L", "delta1_over_L"])
     shape = (Hs.size, ds.size)
     conv = df["converged"].to_numpy().reshape(shape)
+    if not conv.any():
+        raise TableError(f"cell table {path}: no grid point converged; there is nothing to interpolate")
     table = CellTable(Hs, ds, df["eps_z"].to_numpy().reshape(shape), df["eps_phi"].to_numpy().reshape(shape),
                       conv, str(path))
     if not conv.all():

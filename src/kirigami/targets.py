@@ -96,7 +96,7 @@ def load_target(path: str | Path, kind: str) -> Target:
             extra = [c for c in header if c not in want]
             if missing or extra or len(header) != len(want):
                 _fail(path, n, f"header {', '.join(fields)!s} must name exactly the columns "
-                      f"{', '.join(want)} of a {kind} target"
+                      f"{', '.join(want)} of {'an' if kind[0] in 'aeiou' else 'a'} {kind} target"
                       + (f" (missing: {', '.join(missing)})" if missing else "")
                       + (f" (unexpected: {', '.join(extra)})" if extra else ""))
             continue
@@ -144,3 +144,52 @@ def _check_path(path: Path, lines: list[int], pts: np.ndarray) -> None:
     seg = np.hypot(*np.diff(pts, axis=0).T)
     for k in np.flatnonzero(seg <= 1e-9):
         _fail(path, lines[k + 1], f"repeats the point of line {lines[k]}: the path's segments must have positive length")
+
+
+def _range(lo: float, hi: float) -> str:
+    return f"[{lo:.4g}, {hi:.4g}] mm"
+
+
+def check_reach(target: Target, *, radius: tuple[float, float] | None = None,
+                size: tuple[float, float] | None = None, R: float | None = None, L: float | None = None) -> list[str]:
+    """Can a design reach ``target`` at all?  Returns warnings; raises :class:`TargetError` when it cannot.
+
+    ``radius = (r_lo, r_hi)``: the inflated radii the rows can take, ``R (1 + eps_phi)`` over the
+    converged cell table (axisymmetric targets).  ``size = (lo, hi)``: the heights (axisymmetric)
+    or lengths (path) ``n_z`` rows can add up to.  A profile whose radii all lie outside the
+    reachable band is refused (with the ``n_phi`` that would cover it, given ``R`` and ``L``);
+    one partly outside, or a size outside its range, gives a warning that says what the
+    optimiser will do: the closest fit, with the rows held at the limit where the target is out
+    of reach.
+    """
+    warnings: list[str] = []
+    where = f"target file {target.source}"
+    if radius is not None and target.kind == "axisymmetric":
+        lo, hi = radius
+        r = target.points[:, 0]
+        out = (r < lo) | (r > hi)
+        short = float(np.max(np.maximum(lo - r, r - hi), initial=0.0))
+        hint = ""
+        if R is not None and L is not None and R > 0:
+            e_lo, e_hi = lo / R - 1.0, hi / R - 1.0
+            R_lo, R_hi = r.max() / (1.0 + e_hi), r.min() / (1.0 + e_lo)
+            n_lo, n_hi = math.ceil(2 * math.pi * R_lo / L), math.floor(2 * math.pi * R_hi / L)
+            hint = (f"; n_phi in [{n_lo}, {n_hi}] would cover the whole profile" if n_lo <= n_hi else
+                    f"; no n_phi covers it all: r_max / r_min = {r.max() / r.min():.3g} exceeds what the cells "
+                    f"allow, (1 + eps_phi_max) / (1 + eps_phi_min) = {(1 + e_hi) / (1 + e_lo):.3g} (scale the "
+                    "target's radii or use strip removal)")
+        span = f"r from {r.min():.4g} to {r.max():.4g} mm, but the rows of this design reach only r in {_range(lo, hi)}"
+        if out.all():
+            raise TargetError(f"{where}: {span}: no point of the profile can be reached{hint}")
+        if out.any():
+            warnings.append(f"{where}: {span}: {int(out.sum())} of {out.size} profile points lie outside, up to "
+                            f"{short:.3g} mm; the design will be the closest fit, with its rows held at the radius "
+                            f"limit there (see objective_terms in summary.json){hint}")
+    if size is not None:
+        lo, hi = size
+        what, value = ("height", target.height) if target.kind == "axisymmetric" else ("length", target.length)
+        if not lo <= value <= hi:
+            warnings.append(f"{where}: {what} {value:.4g} mm is outside the {what}s the rows can add up to, about "
+                            f"{_range(lo, hi)}; the design will miss it by at least {min(abs(value - lo), abs(value - hi)):.3g} "
+                            "mm (the size term of the objective): change the number of rows or scale the target")
+    return warnings

@@ -13,10 +13,14 @@ from .logs import log_to
 
 
 def _records(paths) -> list[dict]:
+    """The JSON records of a sweep's points; a corrupted file is named."""
     out = []
     for p in paths:
-        with open(p) as f:
-            out.append(json.load(f))
+        try:
+            with open(p) as f:
+                out.append(json.load(f))
+        except json.JSONDecodeError as e:
+            raise ValueError(f"{p} is not valid JSON ({e}); delete it and rerun to recompute that point") from None
     return out
 
 
@@ -50,7 +54,10 @@ def cell_field(input, output, params, wildcards, log):
 
 def cell_point_fitted(input, output, params, wildcards, log):
     with open(input.fit) as f:
-        k = json.load(f)["k_factor"]
+        fit = json.load(f)
+    if not fit.get("fitted"):
+        raise ValueError(f"{input.fit}: the k calibration did not fit ({fit.get('reason')}); no fitted database")
+    k = fit["k_factor"]
     cell_point([input.mesh], output, params, wildcards, log, k_factor=k)
 
 
@@ -139,3 +146,161 @@ def jar_resolution(input, output, params, wildcards, log):
 
     with log_to(log[0]):
         kdesign.resolution_study(input.target, input.cell_table, params.cfg, output.csv, output.png[: -len(".png")])
+
+
+def balloon(input, output, params, wildcards, log):
+    from pathlib import Path
+
+    from . import balloon as kballoon
+
+    with log_to(log[0]):
+        kballoon.run_balloon(wildcards.name, params.cfg, input.cell_table, input.ring_table, Path(output.design).parent)
+
+
+def fig1_balloons(input, output, params, wildcards, log):
+    from pathlib import Path
+
+    from .figures import balloons as fig
+
+    with log_to(log[0]):
+        fig.plot_balloons([Path(p).parent for p in input], output.png, output.pdf)
+
+
+def render(input, output, params, wildcards, log):
+    from pathlib import Path
+
+    from . import render as krender
+
+    with log_to(log[0]):
+        krender.render_named(wildcards.name, Path(input.shape).parent, output.png, params.L_mm)
+
+
+def rule_sections(rules, config) -> dict:
+    """For provenance.json, per rule (Snakemake's ``workflow.rules``): its output patterns, their regexes and
+    the config sections its params hold (``section(...)`` dicts; a change in them reruns the rule)."""
+    from snakemake.io import regex_from_filepattern
+
+    out = {}
+    for r in rules:
+        if r.name in ("all", "provenance"):
+            continue
+        sections = set()
+        for value in r.params:
+            if isinstance(value, dict) and value and set(value) <= set(config):
+                sections |= set(value)
+        out[r.name] = {"outputs": [str(o) for o in r.output],
+                       "output_regex": [regex_from_filepattern(str(o)) for o in r.output],
+                       "config_sections": sorted(sections)}
+    return out
+
+
+def provenance(input, output, params, wildcards, log):
+    """``provenance.json``: every result file under ``out_dir`` with its sha256, the rule that wrote it and
+    the config sections that rule reads; the whole config, its sha256, the software and the git commit."""
+    import hashlib
+    import platform
+    from importlib import metadata
+    from pathlib import Path
+
+    from .logs import write_json
+
+    out = Path(params.out_dir)
+    import re
+
+    rules = {name: {**r, "_re": [re.compile(x) for x in r["output_regex"]]} for name, r in params.rules.items()}
+    files = {}
+    with log_to(log[0]):
+        for f in sorted(out.rglob("*")):
+            rel = f.relative_to(out)
+            if not f.is_file() or rel.parts[0] in ("logs", "benchmarks") or f.name.startswith(".") \
+                    or f == Path(output.json):
+                continue
+            rule = next((n for n, r in rules.items() if any(rx.match(str(f)) for rx in r["_re"])), None)
+            files[str(f)] = {"sha256": hashlib.sha256(f.read_bytes()).hexdigest(), "bytes": f.stat().st_size,
+                             "rule": rule, "config_sections": rules[rule]["config_sections"] if rule else None}
+        head, commit = Path(".git/HEAD"), None
+        if head.is_file():
+            ref = head.read_text().strip()
+            commit = ref
+            if ref.startswith("ref: "):
+                loose = Path(".git") / ref[5:]
+                packed = Path(".git/packed-refs")
+                if loose.is_file():
+                    commit = loose.read_text().strip()
+                elif packed.is_file():
+                    commit = next((ln.split()[0] for ln in packed.read_text().splitlines()
+                                   if ln.endswith(" " + ref[5:])), ref)
+        versions = {}
+        for pkg in ("kirigami", "numpy", "scipy", "scikit-fem", "gmsh", "pandas", "pyvista", "vtk", "shapely",
+                    "pypardiso", "snakemake"):
+            try:
+                versions[pkg] = metadata.version(pkg)
+            except metadata.PackageNotFoundError:
+                versions[pkg] = None
+        cfg_text = json.dumps(params.config, sort_keys=True)
+        write_json(output.json, {
+            "note": "each file: the rule that wrote it and the config sections that rule reads; their values are "
+                    "under 'config' (the whole configuration this run used)",
+            "config": params.config, "config_sha256": hashlib.sha256(cfg_text.encode()).hexdigest(),
+            "git_commit_at_run": commit, "python": platform.python_version(), "versions": versions,
+            "rules": {n: {k: v for k, v in r.items() if k not in ("_re", "output_regex")} for n, r in rules.items()},
+            "files": files})
+
+
+def squash(input, output, params, wildcards, log):
+    from pathlib import Path
+
+    from . import removal
+
+    with log_to(log[0]):
+        removal.run_squash(params.cfg, input.target, input.cell_table, input.ring_table, Path(output.design).parent,
+                           output.png[: -len(".png")])
+
+
+def calabash(input, output, params, wildcards, log):
+    from pathlib import Path
+
+    from . import removal
+
+    with log_to(log[0]):
+        removal.run_calabash(params.cfg, input.target, input.cell_table, Path(output.design).parent,
+                             output.png[: -len(".png")])
+
+
+def supercell_point(input, output, params, wildcards, log):
+    from . import supercell
+
+    with log_to(log[0]):
+        supercell.run_point(params.cfg, float(wildcards.H), float(wildcards.d), wildcards.case, output[0])
+
+
+def supercell_table(input, output, params, wildcards, log):
+    from . import supercell
+
+    with log_to(log[0]):
+        supercell.gather(_records(input), params.cfg, output.csv, output.png[: -len(".png")])
+
+
+def column_check(input, output, params, wildcards, log):
+    from pathlib import Path
+
+    from . import column
+
+    with log_to(log[0]):
+        column.check_design(params.cfg, wildcards.name, input.design, params.n_phi, Path(output.json).parent,
+                            params.cfg["column"], rows=params.rows)
+
+
+def superposition_figure(input, output, params, wildcards, log):
+    from .figures import column as fig
+
+    with log_to(log[0]):
+        fig.plot_superposition(params.names, input.csvs, input.jsons, input.targets, output.png, output.pdf)
+
+
+def shape_names(rules, designs_dir: str) -> list[str]:
+    """Names ``<name>`` of the rules' literal outputs ``<designs_dir>/<name>/shape.vtp`` (the render rule's designs)."""
+    import re
+
+    pat = re.compile(re.escape(designs_dir.rstrip("/")) + r"/([^/{}]+)/shape\.vtp$")
+    return [m.group(1) for r in rules for o in r.output if (m := pat.match(str(o)))]

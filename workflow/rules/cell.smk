@@ -16,6 +16,9 @@ rule cell_mesh:
         f"{OUT}/benchmarks/cell_mesh/H{{H}}_d{{d}}.tsv"
     params:
         cfg=section("geometry", "mesh"),
+    resources:
+        mem_mb=500,
+        runtime=5,
     run:
         kw.cell_mesh(input, output, params, wildcards, log)
 
@@ -32,6 +35,9 @@ rule cell_point:
     params:
         cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver"),
     threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=10,
     run:
         kw.cell_point(input, output, params, wildcards, log)
 
@@ -48,6 +54,9 @@ rule cell_field:
         f"{OUT}/benchmarks/cell_field/H{{H}}_d{{d}}.tsv"
     params:
         cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver"),
+    resources:
+        mem_mb=1500,
+        runtime=10,
     run:
         kw.cell_field(input, output, params, wildcards, log)
 
@@ -61,6 +70,9 @@ rule cell_table:
         f"{OUT}/logs/cell_table.log",
     benchmark:
         f"{OUT}/benchmarks/cell_table.tsv"
+    resources:
+        mem_mb=500,
+        runtime=5,
     run:
         kw.cell_table(input, output, params, wildcards, log)
 
@@ -69,19 +81,22 @@ rule fig2a:
     input:
         f"{OUT}/tables/cell_strains.csv",
     output:
-        png=f"{OUT}/figures/fig2a_cell_strains.png",
+        png=report(f"{OUT}/figures/fig2a_cell_strains.png", caption="../report/fig2a.rst", category="Unit cell (Fig. 2a)"),
         pdf=f"{OUT}/figures/fig2a_cell_strains.pdf",
     log:
         f"{OUT}/logs/fig2a.log",
     benchmark:
         f"{OUT}/benchmarks/fig2a.tsv"
+    resources:
+        mem_mb=500,
+        runtime=5,
     run:
         kw.fig2a(input, output, params, wildcards, log)
 
 
 rule geometry_figure:
     output:
-        png=f"{OUT}/figures/geometry.png",
+        png=report(f"{OUT}/figures/geometry.png", caption="../report/geometry.rst", category="Unit cell (Fig. 2a)"),
         pdf=f"{OUT}/figures/geometry.pdf",
     log:
         f"{OUT}/logs/geometry_figure.log",
@@ -89,6 +104,9 @@ rule geometry_figure:
         f"{OUT}/benchmarks/geometry_figure.tsv"
     params:
         cfg=section("geometry", "mesh"),
+    resources:
+        mem_mb=500,
+        runtime=5,
     run:
         kw.geometry_figure(input, output, params, wildcards, log)
 
@@ -102,6 +120,9 @@ rule mesh_convergence:
         f"{OUT}/benchmarks/mesh_convergence.tsv"
     params:
         cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "mesh_convergence"),
+    resources:
+        mem_mb=3500,
+        runtime=30,
     run:
         kw.mesh_convergence(input, output, params, wildcards, log)
 

@@ -1,1 +1,64 @@
-# placeholder: filled by the column work
+# Column FE check of the axisymmetric designs (DESIGN.md section 8): design rows -> one column -> check, figure.
+# A design is checked if config.designs has it as axisymmetric (Eq. 1) or config.removal has it (the
+# squash's bulb, the calabash: designs/<name>/design.csv written by the removal rules).
+
+
+def _column_spec(name):
+    d = config["designs"].get(name)
+    if name in DESIGNS and isinstance(d, dict) and d.get("kind") == "axisymmetric":
+        return {"n_phi": d["n_phi"], "target": d["target"]}
+    r = config.get("removal", {}).get(name)
+    if isinstance(r, dict) and "target" in r and "n_phi" in r:
+        return {"n_phi": r["n_phi"], "target": r["target"]}
+    return None
+
+
+COLUMN_SPECS = {n: s for n in config["column"]["designs"] if (s := _column_spec(n)) is not None}
+COLUMN_DESIGNS = list(COLUMN_SPECS)
+
+
+rule column_check:
+    input:
+        design=f"{OUT}/designs/{{name}}/design.csv",
+    output:
+        csv=f"{OUT}/designs/{{name}}/column_check.csv",
+        json=f"{OUT}/designs/{{name}}/column_check.json",
+        vtu=f"{OUT}/designs/{{name}}/column.vtu",
+        profile=f"{OUT}/designs/{{name}}/column_profile.vtu",
+    wildcard_constraints:
+        name="|".join(COLUMN_DESIGNS) or "no-column-design",
+    log:
+        f"{OUT}/logs/column_check/{{name}}.log",
+    benchmark:
+        f"{OUT}/benchmarks/column_check/{{name}}.tsv"
+    params:
+        n_phi=lambda wc: COLUMN_SPECS[wc.name]["n_phi"],
+        rows=lambda wc: config["column"]["row_ranges"].get(wc.name),
+        cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "column"),
+    threads: 1
+    run:
+        kw.column_check(input, output, params, wildcards, log)
+
+
+rule superposition_figure:
+    input:
+        csvs=expand(f"{OUT}/designs/{{name}}/column_check.csv", name=COLUMN_DESIGNS),
+        jsons=expand(f"{OUT}/designs/{{name}}/column_check.json", name=COLUMN_DESIGNS),
+        targets=[COLUMN_SPECS[n]["target"] for n in COLUMN_DESIGNS],
+    output:
+        png=f"{OUT}/figures/superposition.png",
+        pdf=f"{OUT}/figures/superposition.pdf",
+    log:
+        f"{OUT}/logs/superposition_figure.log",
+    benchmark:
+        f"{OUT}/benchmarks/superposition_figure.tsv"
+    params:
+        names=COLUMN_DESIGNS,
+    run:
+        kw.superposition_figure(input, output, params, wildcards, log)
+
+
+if COLUMN_DESIGNS:
+    ALL_TARGETS += expand(f"{OUT}/designs/{{name}}/{{f}}", name=COLUMN_DESIGNS,
+                          f=["column_check.csv", "column_check.json", "column.vtu", "column_profile.vtu"])
+    ALL_TARGETS += [f"{OUT}/figures/superposition.png", f"{OUT}/figures/superposition.pdf"]

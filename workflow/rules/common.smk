@@ -6,8 +6,10 @@ from kirigami import config as kconfig
 from kirigami.logs import log_to
 from kirigami import workflow as kw
 
+# the package's checks first (every error, one line each, field and allowed range named),
+# then Snakemake's own validation against the same schema
+kconfig.validate(kconfig.as_plain(config))
 validate(config, schema="../schemas/config.schema.yaml")
-kconfig.check_config(config)
 
 # one BLAS/PARDISO thread per job: Snakemake's -c spreads the cores over jobs
 for _var in ("MKL_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):

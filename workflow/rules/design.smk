@@ -8,7 +8,7 @@ rule design:
         summary=f"{OUT}/designs/{{name}}/summary.json",
         pattern=f"{OUT}/designs/{{name}}/cut_pattern.svg",
         shape=f"{OUT}/designs/{{name}}/shape.vtp",
-        png=f"{OUT}/figures/{{name}}.png",
+        png=report(f"{OUT}/figures/{{name}}.png", caption="../report/design.rst", category="Inverse design", labels={"design": "{name}"}),
         pdf=f"{OUT}/figures/{{name}}.pdf",
     wildcard_constraints:
         name="|".join(DESIGNS),
@@ -19,6 +19,9 @@ rule design:
     params:
         spec=lambda wc: kconfig.as_plain(config["designs"][wc.name]),
         cfg=section("geometry", "load", "ring", "designs"),
+    resources:
+        mem_mb=1000,
+        runtime=60,
     run:
         kw.design(input, output, params, wildcards, log)
 
@@ -29,7 +32,7 @@ rule jar_resolution:
         cell_table=f"{OUT}/tables/cell_strains.csv",
     output:
         csv=f"{OUT}/tables/jar_resolution.csv",
-        png=f"{OUT}/figures/jar_resolution.png",
+        png=report(f"{OUT}/figures/jar_resolution.png", caption="../report/jar_resolution.rst", category="Inverse design"),
         pdf=f"{OUT}/figures/jar_resolution.pdf",
     log:
         f"{OUT}/logs/jar_resolution.log",
@@ -37,6 +40,9 @@ rule jar_resolution:
         f"{OUT}/benchmarks/jar_resolution.tsv"
     params:
         cfg=section("geometry", "load", "ring", "designs"),
+    resources:
+        mem_mb=1000,
+        runtime=120,
     run:
         kw.jar_resolution(input, output, params, wildcards, log)
 

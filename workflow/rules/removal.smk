@@ -1,1 +1,94 @@
-# placeholder: filled by the removal work
+# Removal strategies (Fig. 4c-d, S15-S16, S19): the squash (bulb strips, cells removed at the neck's tip, joint
+# optimisation), the calabash (strips), and the supercell FE check of Eq. 8.
+
+SUPERCELL_CASES = ["intact", "cell", "pair"]
+SUPERCELL_POINTS = [(float(h), float(d)) for h, d in config["removal"]["supercell"]["cells"]]
+
+
+rule squash:
+    input:
+        target=config["removal"]["squash"]["target"],
+        cell_table=f"{OUT}/tables/cell_strains.csv",
+        ring_table=f"{OUT}/tables/ring.csv",
+    output:
+        design=f"{OUT}/designs/squash/design.csv",
+        first=f"{OUT}/designs/squash/design_first.csv",
+        joint=f"{OUT}/designs/squash/design_joint.csv",
+        summary=f"{OUT}/designs/squash/summary.json",
+        pattern=f"{OUT}/designs/squash/cut_pattern.svg",
+        pattern_first=f"{OUT}/designs/squash/cut_pattern_first.svg",
+        shape=f"{OUT}/designs/squash/shape.vtp",
+        shape_first=f"{OUT}/designs/squash/shape_first.vtp",
+        png=f"{OUT}/figures/squash.png",
+        pdf=f"{OUT}/figures/squash.pdf",
+    log:
+        f"{OUT}/logs/removal/squash.log",
+    benchmark:
+        f"{OUT}/benchmarks/removal/squash.tsv"
+    params:
+        cfg=section("geometry", "load", "ring", "elastomer", "designs", "removal"),
+    run:
+        kw.squash(input, output, params, wildcards, log)
+
+
+rule calabash:
+    input:
+        target=config["removal"]["calabash"]["target"],
+        cell_table=f"{OUT}/tables/cell_strains.csv",
+    output:
+        design=f"{OUT}/designs/calabash/design.csv",
+        first=f"{OUT}/designs/calabash/design_first.csv",
+        summary=f"{OUT}/designs/calabash/summary.json",
+        pattern=f"{OUT}/designs/calabash/cut_pattern.svg",
+        shape=f"{OUT}/designs/calabash/shape.vtp",
+        png=f"{OUT}/figures/calabash.png",
+        pdf=f"{OUT}/figures/calabash.pdf",
+    log:
+        f"{OUT}/logs/removal/calabash.log",
+    benchmark:
+        f"{OUT}/benchmarks/removal/calabash.tsv"
+    params:
+        cfg=section("geometry", "load", "elastomer", "designs", "removal"),
+    run:
+        kw.calabash(input, output, params, wildcards, log)
+
+
+rule supercell_point:
+    output:
+        f"{OUT}/supercell/H{{H}}_d{{d}}_{{case}}.json",
+    wildcard_constraints:
+        case="|".join(SUPERCELL_CASES),
+    log:
+        f"{OUT}/logs/supercell/H{{H}}_d{{d}}_{{case}}.log",
+    benchmark:
+        f"{OUT}/benchmarks/supercell/H{{H}}_d{{d}}_{{case}}.tsv"
+    params:
+        cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "removal"),
+    run:
+        kw.supercell_point(input, output, params, wildcards, log)
+
+
+rule supercell_table:
+    input:
+        [f"{OUT}/supercell/H{h:.3f}_d{d:.3f}_{c}.json" for h, d in SUPERCELL_POINTS for c in SUPERCELL_CASES],
+    output:
+        csv=f"{OUT}/tables/supercell_removal.csv",
+        png=f"{OUT}/figures/supercell_removal.png",
+        pdf=f"{OUT}/figures/supercell_removal.pdf",
+    log:
+        f"{OUT}/logs/supercell_table.log",
+    benchmark:
+        f"{OUT}/benchmarks/supercell_table.tsv"
+    params:
+        cfg=section("geometry", "load", "elastomer", "removal"),
+    run:
+        kw.supercell_table(input, output, params, wildcards, log)
+
+
+ALL_TARGETS += [
+    f"{OUT}/designs/{name}/{f}"
+    for name in ("squash", "calabash")
+    for f in ("design.csv", "summary.json", "cut_pattern.svg", "shape.vtp")
+]
+ALL_TARGETS += [f"{OUT}/figures/{name}.{ext}" for name in ("squash", "calabash") for ext in ("png", "pdf")]
+ALL_TARGETS += [f"{OUT}/tables/supercell_removal.csv", f"{OUT}/figures/supercell_removal.png"]

@@ -14,6 +14,9 @@ rule ring_point:
     params:
         cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "ring"),
     threads: 1
+    resources:
+        mem_mb=5000,
+        runtime=20,
     run:
         kw.ring_point(input, output, params, wildcards, log)
 
@@ -28,6 +31,9 @@ rule ring_field:
         f"{OUT}/benchmarks/ring_field/d{{d}}.tsv"
     params:
         cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "ring"),
+    resources:
+        mem_mb=5000,
+        runtime=20,
     run:
         kw.ring_field(input, output, params, wildcards, log)
 
@@ -38,7 +44,7 @@ rule ring_table:
         cells=f"{OUT}/tables/cell_strains.csv",
     output:
         csv=f"{OUT}/tables/ring.csv",
-        png=f"{OUT}/figures/fig3b_ring.png",
+        png=report(f"{OUT}/figures/fig3b_ring.png", caption="../report/fig3b_ring.rst", category="Ring (Fig. 3b)"),
         pdf=f"{OUT}/figures/fig3b_ring.pdf",
     log:
         f"{OUT}/logs/ring_table.log",
@@ -46,6 +52,9 @@ rule ring_table:
         f"{OUT}/benchmarks/ring_table.tsv"
     params:
         H_over_L=RING["H_over_L"],
+    resources:
+        mem_mb=500,
+        runtime=5,
     run:
         kw.ring_table(input, output, params, wildcards, log)
 

@@ -23,6 +23,9 @@ rule k_sensitivity_point:
     params:
         cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver"),
     threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=20,
     run:
         kw.k_sensitivity_point(input, output, params, wildcards, log)
 
@@ -32,12 +35,15 @@ rule k_sensitivity:
         [f"{OUT}/k_sensitivity/{law}_k{k}_{tag}.json" for law, k, tag in K_POINTS],
     output:
         csv=f"{OUT}/tables/k_sensitivity.csv",
-        png=f"{OUT}/figures/k_sensitivity.png",
+        png=report(f"{OUT}/figures/k_sensitivity.png", caption="../report/k_sensitivity.rst", category="Interface sensitivity"),
         pdf=f"{OUT}/figures/k_sensitivity.pdf",
     log:
         f"{OUT}/logs/k_sensitivity.log",
     benchmark:
         f"{OUT}/benchmarks/k_sensitivity.tsv"
+    resources:
+        mem_mb=500,
+        runtime=5,
     run:
         kw.k_sensitivity(input, output, params, wildcards, log)
 
@@ -53,6 +59,9 @@ rule k_calibration:
         f"{OUT}/benchmarks/k_calibration.tsv"
     params:
         cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver", "calibration"),
+    resources:
+        mem_mb=1500,
+        runtime=60,
     run:
         kw.k_calibration(input, output, params, wildcards, log)
 
@@ -70,6 +79,9 @@ rule cell_point_fitted:
     params:
         cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver"),
     threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=10,
     run:
         kw.cell_point_fitted(input, output, params, wildcards, log)
 
@@ -79,7 +91,7 @@ rule cell_table_fitted:
         expand(f"{OUT}/cells_fitted/cell_{{tag}}.json", tag=CELL_TAGS),
     output:
         csv=f"{OUT}/tables/cell_strains_fitted.csv",
-        png=f"{OUT}/figures/fig2a_cell_strains_fitted.png",
+        png=report(f"{OUT}/figures/fig2a_cell_strains_fitted.png", caption="../report/fig2a_fitted.rst", category="Interface sensitivity"),
         pdf=f"{OUT}/figures/fig2a_cell_strains_fitted.pdf",
     log:
         f"{OUT}/logs/cell_table_fitted.log",
@@ -87,6 +99,9 @@ rule cell_table_fitted:
         f"{OUT}/benchmarks/cell_table_fitted.tsv"
     params:
         title_suffix=" (k fitted)",
+    resources:
+        mem_mb=500,
+        runtime=5,
     run:
         kw.cell_table(input, output, params, wildcards, log)
 

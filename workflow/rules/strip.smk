@@ -4,7 +4,7 @@
 rule strip_calibration:
     output:
         json=f"{OUT}/tables/strip_calibration.json",
-        png=f"{OUT}/figures/strip_gent.png",
+        png=report(f"{OUT}/figures/strip_gent.png", caption="../report/strip_gent.rst", category="Elastomer strip (Eqs. 7-8)"),
         pdf=f"{OUT}/figures/strip_gent.pdf",
     log:
         f"{OUT}/logs/strip_calibration.log",
@@ -12,6 +12,9 @@ rule strip_calibration:
         f"{OUT}/benchmarks/strip_calibration.tsv"
     params:
         cfg=section("strip", "elastomer", "geometry"),
+    resources:
+        mem_mb=500,
+        runtime=5,
     run:
         from kirigami import strip
 

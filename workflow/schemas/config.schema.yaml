@@ -5,7 +5,7 @@ description: >
 type: object
 additionalProperties: false
 required: [out_dir, geometry, plastic, elastomer, interface, load, mesh, mesh_convergence, solver, cell_grid,
-           k_sensitivity, calibration, ring, strip, designs]
+           k_sensitivity, calibration, ring, strip, designs, balloons, render, removal, column]
 
 $defs:
   H_over_L:
@@ -277,3 +277,109 @@ properties:
             items: {enum: [nelder-mead, lbfgsb-multistart, differential-evolution]}
             description: optimisers per grid point (the best is kept)
           lbfgsb_starts: {type: integer, minimum: 1, maximum: 1000, description: "L-BFGS-B starts per grid point"}
+
+  balloons:
+    type: object
+    additionalProperties: false
+    required: [rows, delta1_over_L, cases]
+    description: Fig. 1e-g balloons predicted from the cell and ring tables (rule balloon); n_phi and H/L are the ring's
+    properties:
+      rows: {type: integer, minimum: 1, maximum: 500, description: "kirigami rows n_z of every balloon"}
+      delta1_over_L: {$ref: "#/$defs/delta1_over_L"}
+      cases:
+        type: object
+        minProperties: 1
+        description: one balloon per key (its name, also its designs/<name>/ folder)
+        additionalProperties:
+          type: object
+          additionalProperties: false
+          required: [stiff]
+          properties:
+            figure: {type: string, description: "the paper's figure this balloon reproduces (for captions)"}
+            stiff: {type: boolean, description: "false: identical cells (cell table); true: one stiff cell per row (ring table)"}
+            first_column: {type: integer, minimum: 0, maximum: 499, description: "stiff column of row 0"}
+            columns_per_row: {type: number, minimum: -10, maximum: 10, description: "stiff column advance per row (0: one column, planar bend; otherwise the balloon also twists)"}
+            delta1_over_L: {$ref: "#/$defs/delta1_over_L"}
+
+  render:
+    type: object
+    additionalProperties: false
+    required: [extra_designs]
+    description: pyvista off-screen renders (rule render) of every design with a designs/<name>/shape.vtp
+    properties:
+      extra_designs:
+        type: array
+        uniqueItems: true
+        items: {type: string, minLength: 1}
+        description: designs/<name>/ folders to render besides the designs and balloons sections (e.g. squash, calabash)
+
+  removal:
+    type: object
+    additionalProperties: false
+    required: [strip_rule, reach_fraction, max_removed_per_side, constant_w_e_mm, n_phi, squash, calabash, supercell]
+    description: removal strategies (rules squash, calabash, supercell_point, supercell_table; docs/sections/removal.md)
+    properties:
+      strip_rule: {enum: [paper, tip_to_tip], description: "strip width per row: 2 w_e = L/2 - 2 delta1 (paper) or that minus the slit width b (tip_to_tip)"}
+      reach_fraction: {type: number, exclusiveMinimum: 0, maximum: 1, description: "a row gets strips where its target hoop strain exceeds this fraction of the cell table's largest eps_phi"}
+      max_removed_per_side: {type: integer, minimum: 0, maximum: 50, description: "whole cells removed per side (at +-90 deg from the stiff cell) in a neck row; 0: no cells removed"}
+      constant_w_e_mm: {type: number, exclusiveMinimum: 0, maximum: 100, description: "the one strip half-width w_e of the constant-w_e design (Fig. S16), mm"}
+      n_phi: {type: integer, minimum: 3, maximum: 500, description: "cells around that set R (so P = Pbar / R and eps_phi_e) in the supercell's Eq. 8 estimate"}
+      optimisers:
+        type: object
+        description: optional overrides of designs.optimisers for the removal designs (same keys)
+      squash:
+        type: object
+        additionalProperties: false
+        required: [target, bulb_rows, neck_rows, n_phi]
+        description: the squash, an Eq. 1 bulb below an Eq. 4 neck, then strips and removed cells
+        properties:
+          target: {type: string, minLength: 1, description: "squash target CSV (part,x,z,r; mm), relative to the project"}
+          bulb_rows: {type: integer, minimum: 1, maximum: 500, description: "rows of the bulb"}
+          neck_rows: {type: integer, minimum: 1, maximum: 500, description: "rows of the neck (rings of H/L = ring.H_over_L)"}
+          n_phi: {type: integer, minimum: 4, maximum: 500, multipleOf: 4, description: "cells around (divisible by 4: removed cells sit at +-90 deg, strips in every second cell)"}
+      calabash:
+        type: object
+        additionalProperties: false
+        required: [target, rows, n_phi]
+        description: the calabash, Eq. 1 with strips where the radius requires them
+        properties:
+          target: {type: string, minLength: 1, description: "calabash target CSV (r,z; mm), relative to the project"}
+          rows: {type: integer, minimum: 1, maximum: 500, description: "rows n_z"}
+          n_phi: {type: integer, minimum: 4, maximum: 500, multipleOf: 2, description: "cells around (even: strips in every second cell)"}
+      supercell:
+        type: object
+        additionalProperties: false
+        required: [cells]
+        description: FE check of Eq. 8 (Fig. S15); each cell is solved intact, with a strip w_e (S15a) and as a 2-cell supercell with a strip 2 w_e in one cell (S15b)
+        properties:
+          cells:
+            type: array
+            minItems: 1
+            items: {$ref: "#/$defs/cell_point"}
+            description: cells [H/L, delta1/L] to check
+  column:
+    type: object
+    additionalProperties: false
+    required: [designs, row_ranges, mesh_factor, top, reference_cells]
+    description: FE check of the axisymmetric designs, a column of a design's rows (DESIGN.md section 8)
+    properties:
+      designs:
+        type: array
+        uniqueItems: true
+        items: {type: string, minLength: 1}
+        description: axisymmetric designs (keys of designs) whose column is solved; names without a design are skipped
+      row_ranges:
+        type: object
+        description: per design, the rows [first, stop) to stack (default all)
+        additionalProperties:
+          type: array
+          minItems: 2
+          maxItems: 2
+          items: {type: integer, minimum: 0, maximum: 500}
+      mesh_factor: {type: number, exclusiveMinimum: 0.0, maximum: 4.0, description: "the column's mesh sizes over the cell's"}
+      top: {enum: [flat, free], description: "flat: a cap glued on the top edge, one axial displacement; free: no condition"}
+      reference_cells: {type: boolean, description: "also solve each row as a periodic cell on the column's mesh"}
+      mesh_factors:
+        type: object
+        description: per design, a mesh_factor replacing column.mesh_factor
+        additionalProperties: {type: number, exclusiveMinimum: 0.0, maximum: 4.0}

@@ -1,0 +1,315 @@
+"""Faults: a solve that fails is recorded as failed, shown as failed, and never interpolated across;
+every result file is written atomically (issue 8, items 3 and 4).
+
+The Newton tests use toy potentials (no FE); one FE test forces a real cell to fail on a tiny
+order-1 mesh (well under a second).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+import scipy.sparse as sp
+
+from kirigami import cell, logs, ring
+from kirigami.newton import NewtonSettings, solve_path
+from kirigami.tables import load_cell_table, load_ring_table
+
+SRC = Path(__file__).resolve().parents[1] / "src" / "kirigami"
+TINY_MESH = {"order": 1, "size_slit_mm": 0.3, "size_panel_mm": 4.0, "size_hinge_mm": 0.3}
+
+
+# --------------------------------------------------------------------------- Newton on toy potentials
+
+
+class Toy:
+    """``Pi(z; load) = sum(z^2)/2 - load F sum(z)``, admissible only for ``|z| < limit`` (``+inf`` beyond).
+
+    The equilibrium ``z = load F`` leaves the admissible set at ``load = limit / F``: past it no step
+    can converge, as at a cell whose rubber locks.
+    """
+
+    def __init__(self, F=2.0, limit=1.0, n=2, hessian=1.0, nan_after=None):
+        self.F, self.limit, self.n, self.h, self.nan_after = F, limit, n, hessian, nan_after
+        self.force_scale = F * math.sqrt(n)
+
+    def energy(self, z, load):
+        if np.any(np.abs(z) >= self.limit):
+            return np.inf
+        return 0.5 * float(z @ z) - load * self.F * float(z.sum())
+
+    def assemble(self, z, load):
+        Pi = self.energy(z, load)
+        r = z - load * self.F
+        if self.nan_after is not None and load > self.nan_after:
+            r = r * np.nan
+        return Pi, r, sp.identity(self.n, format="csr") * self.h
+
+
+SETTINGS = NewtonSettings(rtol=1e-10, max_iter=8, load_steps=4, min_increment=1e-3, max_cutbacks=30,
+                          linear_solver="superlu")
+
+
+def test_a_reachable_ramp_converges():
+    out = solve_path(Toy(F=0.5), np.zeros(2), SETTINGS, describe=lambda z: {"z": float(z[0])})
+    assert out.converged and out.load == 1.0 and out.reason == ""
+    assert out.steps[-1]["z"] == pytest.approx(0.5)
+
+
+def test_a_ramp_past_the_admissible_set_fails_with_reason_and_the_last_load():
+    out = solve_path(Toy(F=2.0, limit=1.0), np.zeros(2), SETTINGS, describe=lambda z: {"z": float(z[0])})
+    assert not out.converged
+    assert out.cutbacks >= 1 and "cut-backs" in out.reason
+    # the last converged load is just below the limit load 0.5 and its state is the equilibrium there
+    assert 0.4 < out.load < 0.5
+    assert out.steps and out.steps[-1]["load"] == out.load
+    assert out.z[0] == pytest.approx(2.0 * out.load, abs=1e-8)
+    # every recorded step is a converged one, in increasing load
+    loads = [s["load"] for s in out.steps]
+    assert loads == sorted(loads) and loads[-1] < 0.5
+
+
+def test_a_singular_tangent_is_a_failed_step_not_a_crash():
+    out = solve_path(Toy(hessian=0.0), np.zeros(2), SETTINGS)
+    assert not out.converged and out.load == 0.0
+    assert "linear solve failed" in out.reason
+
+
+def test_a_non_finite_residual_is_a_failure():
+    out = solve_path(Toy(F=0.5, nan_after=0.3), np.zeros(2), SETTINGS)
+    assert not out.converged and "non-finite" in out.reason and out.load <= 0.3
+
+
+def test_the_cutback_budget_ends_the_ramp():
+    s = NewtonSettings(rtol=1e-10, max_iter=8, load_steps=4, min_increment=1e-9, max_cutbacks=2,
+                       linear_solver="superlu")
+    out = solve_path(Toy(F=2.0), np.zeros(2), s)
+    assert not out.converged and out.cutbacks == 3 and "after 3 cut-backs" in out.reason
+
+
+# --------------------------------------------------------------------------- a real cell that fails
+
+
+@pytest.fixture(scope="module")
+def failed_record(tmp_path_factory):
+    """A real FE cell forced to fail (two Newton iterations a step, one cut-back), through run_point."""
+    import yaml
+
+    from conftest import ROOT
+
+    cfg = yaml.safe_load(open(ROOT / "config.yaml"))
+    cfg["mesh"] = dict(TINY_MESH)
+    cfg["solver"] = {**cfg["solver"], "newton_max_iter": 2, "max_cutbacks": 1, "load_steps": 1}
+    d = tmp_path_factory.mktemp("failed")
+    from kirigami.mesh import save_mesh
+
+    save_mesh(d / "m.npz", cell.build_mesh(cfg, 0.5, 0.18))
+    cell.run_point(cfg, 0.5, 0.18, d / "m.npz", d / "cell.json")
+    return json.loads((d / "cell.json").read_text())
+
+
+def test_failed_cell_record_has_flag_reason_and_load_and_no_strain(failed_record):
+    r = failed_record
+    assert r["converged"] is False
+    assert r["reason"] and "cut-backs" in r["reason"]
+    assert 0.0 <= r["load_reached"] < 1.0
+    assert r["eps_phi"] is None and r["eps_z"] is None and r["gamma"] is None
+    # the load path keeps only converged steps, each below the load reached
+    assert all(p["Pbar_N_per_mm"] <= r["load_reached"] * 0.3056 + 1e-12 for p in r["path"])
+
+
+def _cell_records(failed):
+    """A 2 x 2 grid: three made-up converged points and the real failed one at (0.5, 0.18)."""
+    recs = []
+    for H in (0.5, 2.0):
+        for d in (0.02, 0.18):
+            if (H, d) == (0.5, 0.18):
+                recs.append(failed)
+            else:
+                recs.append({"H_over_L": H, "delta1_over_L": d, "converged": True, "reason": "", "load_reached": 1.0,
+                             "eps_z": 0.3 - d, "eps_phi": 0.1 * H, "gamma": 0.0, "newton_iterations": 9})
+    return recs
+
+
+def test_cell_table_keeps_the_failed_point_flagged_with_empty_strains(failed_record, tmp_path):
+    frame = cell.gather_table(_cell_records(failed_record), tmp_path / "cells.csv")
+    t = pd.read_csv(tmp_path / "cells.csv")
+    assert len(t) == 4 and len(frame) == 4
+    bad = t[(t.H_over_L == 0.5) & (t.delta1_over_L == 0.18)].iloc[0]
+    assert not bool(bad.converged) and np.isnan(bad.eps_z) and np.isnan(bad.eps_phi)
+    assert "cut-backs" in bad.reason and bad.load_reached < 1.0
+    assert t.converged.sum() == 3
+
+
+def test_interpolation_next_to_a_failed_point_is_refused(failed_record, tmp_path, caplog):
+    cell.gather_table(_cell_records(failed_record), tmp_path / "cells.csv")
+    with caplog.at_level("WARNING", logger="kirigami"):
+        table = load_cell_table(tmp_path / "cells.csv")
+    assert "did not converge and are excluded" in caplog.text and "(H/L 0.5, delta1/L 0.18)" in caplog.text
+    assert table.failed_points == [(0.5, 0.18)]
+    ez, ep = table.strains([0.5, 2.0, 1.0, 0.5, 2.0], [0.02, 0.02, 0.1, 0.18, 0.18])
+    # the grid points that converged are returned, anything weighted by the failed corner is NaN
+    assert ez[0] == pytest.approx(0.28) and ez[1] == pytest.approx(0.28)
+    assert np.isnan(ez[2]) and np.isnan(ez[3]) and np.isnan(ep[2])
+    assert ez[4] == pytest.approx(0.12)
+
+
+def test_the_cell_figure_crosses_out_the_failed_point(failed_record, tmp_path, monkeypatch):
+    from kirigami.figures import cell as fig
+
+    cell.gather_table(_cell_records(failed_record), tmp_path / "cells.csv")
+    fig.plot_cell_strains(tmp_path / "cells.csv", tmp_path / "f.png")  # the real writer, once
+    assert (tmp_path / "f.png").stat().st_size > 0
+    seen = []
+    monkeypatch.setattr(fig, "save", lambda f, png, pdf: seen.append(f))
+    fig.plot_cell_strains(tmp_path / "cells.csv", None)
+    for ax in seen[0].axes[:2]:
+        crosses = [ln for ln in ax.get_lines() if ln.get_label() == "not converged"]
+        assert len(crosses) == 1 and crosses[0].get_marker() == "x"
+        assert list(crosses[0].get_xdata()) == [0.18] and list(crosses[0].get_ydata()) == [0.5]
+
+
+def _ring_records():
+    recs = []
+    for d, th in [(0.02, 0.15), (0.06, 0.08), (0.10, None), (0.14, 0.01), (0.18, 0.0)]:
+        ok = th is not None
+        recs.append({"delta1_over_L": d, "converged": ok, "reason": "" if ok else "no convergence at load 0.8",
+                     "eps_z": 0.3 - d if ok else None, "eps_phi": 0.02 if ok else None, "dtheta_rad": th,
+                     "gamma": 0.0 if ok else None, "newton_iterations": 10, "unknowns": 100})
+    return recs
+
+
+def test_ring_table_figure_and_inversion_exclude_a_failed_ring(tmp_path, monkeypatch):
+    cells = tmp_path / "cells.csv"
+    pd.DataFrame({"H_over_L": [0.5] * 3, "delta1_over_L": [0.02, 0.10, 0.18], "eps_z": [0.3, np.nan, 0.1],
+                  "eps_phi": [0.05, np.nan, 0.01], "converged": [True, False, True]}).to_csv(cells, index=False)
+    frame = ring.gather_table(_ring_records(), cells, 0.5, tmp_path / "ring.csv")
+    t = pd.read_csv(tmp_path / "ring.csv")
+    bad = t[t.delta1_over_L == 0.10].iloc[0]
+    assert not bool(bad.converged) and np.isnan(bad.eps_z) and np.isnan(bad.dtheta_rad) and bad.reason
+    # the cell's eps_z beside the ring's is interpolated over converged cells only (0.02 .. 0.18)
+    assert frame.loc[frame.delta1_over_L == 0.06, "eps_z_cell"].iloc[0] == pytest.approx(0.3 - 0.04 / 0.16 * 0.2)
+    # the ring figure crosses it out
+    from kirigami.figures import ring as rfig
+
+    seen = []
+    monkeypatch.setattr(rfig, "save", lambda f, png, pdf: seen.append(f))
+    rfig.plot_ring(tmp_path / "ring.csv", None)
+    crosses = [ln for ln in seen[0].axes[0].get_lines() if ln.get_label() == "not converged"]
+    assert len(crosses) == 1 and list(crosses[0].get_xdata()) == [0.10]
+    # a bending angle between the neighbours of the failed ring has no row; outside that gap it has
+    table = load_ring_table(tmp_path / "ring.csv", 0.5, 0.18)
+    assert table.failed_points == [0.10]
+    d, ez = table.row([0.05, 0.03, 0.1, 0.005])
+    assert np.isnan(d[0]) and np.isnan(ez[0]) and np.isnan(d[1])
+    assert d[2] == pytest.approx(0.02 + 0.04 * 0.05 / 0.07)
+    assert d[3] == pytest.approx(0.16)
+
+
+def test_a_design_never_lands_on_a_failed_point(tmp_path):
+    """The design objective charges rows without converged data; the summary lists what was excluded."""
+    from design_tables import fast_config, write_cell_table
+    from kirigami import design
+
+    from conftest import ROOT
+
+    cfg = fast_config()
+    cfg["designs"]["optimisers"].update({"methods": ["lbfgsb-multistart"], "lbfgsb_starts": 1, "lbfgsb_maxiter": 60})
+    table = write_cell_table(tmp_path / "c.csv", failed=[(1.0, 0.1)])
+    design.run_design("j", ROOT / "resources/targets/jar.csv", "axisymmetric", 3, 25, cfg, tmp_path / "j",
+                      tmp_path / "j" / "fig", cell_table=table)
+    s = json.loads((tmp_path / "j" / "summary.json").read_text())
+    assert s["tables"]["cell"]["excluded_points"] == [[1.0, 0.1]]
+    assert s["objective_terms"]["invalid_rows"] == 0
+
+
+# --------------------------------------------------------------------------- atomic writes
+
+
+def test_atomic_path_leaves_the_old_file_when_the_writer_fails(tmp_path):
+    target = tmp_path / "a.json"
+    logs.write_json(target, {"v": 1})
+    for exc in (RuntimeError("disk"), KeyboardInterrupt(), SystemExit(143)):
+        with pytest.raises(type(exc)):
+            with logs.atomic_path(target) as tmp:
+                tmp.write_text('{"v": 2, "half')
+                raise exc
+        assert json.loads(target.read_text()) == {"v": 1}
+        assert sorted(p.name for p in tmp_path.iterdir()) == ["a.json"]  # no hidden temporary left
+
+
+def test_atomic_path_keeps_the_suffix_and_replaces_whole(tmp_path):
+    target = tmp_path / "sub" / "t.csv"
+    with logs.atomic_path(target) as tmp:
+        assert tmp.parent == target.parent and tmp.suffix == ".csv" and tmp.name.startswith(".t.csv.")
+        assert not target.exists()
+        tmp.write_text("a\n1\n")
+    assert target.read_text() == "a\n1\n" and oct(target.stat().st_mode & 0o777) == "0o644"
+    logs.write_csv(target, pd.DataFrame({"a": [2.0]}))
+    assert target.read_text() == "a\n2\n" and len(list(target.parent.iterdir())) == 1
+
+
+WRITERS = ("to_csv(", "savefig(", "json.dump(", "meshio.write(", ".save(", "np.savez(", "tree.write(")
+
+
+def test_every_result_writer_in_the_package_goes_through_atomic_path():
+    """Each call that writes a file writes into the temporary of an ``atomic_path`` block
+    (or is ``logs.write_json`` / ``logs.write_csv``, which do)."""
+    offenders = []
+    for path in sorted(SRC.rglob("*.py")):
+        lines = path.read_text().splitlines()
+        for k, line in enumerate(lines):
+            code = line.split("#", 1)[0]
+            if not any(w in code for w in WRITERS) or "def " in code:
+                continue
+            window = "\n".join(lines[max(0, k - 4):k + 1])
+            shape_save = "shape.save(" in code  # shape.save is itself atomic (checked below)
+            if "atomic_path" in window or "tmp" in code or shape_save:
+                continue
+            offenders.append(f"{path.relative_to(SRC.parent)}:{k + 1}: {line.strip()}")
+    assert not offenders, "writers outside atomic_path:\n" + "\n".join(offenders)
+
+
+def test_shape_save_is_atomic():
+    src = (SRC / "shape.py").read_text()
+    body = src[src.index("def save("):]
+    assert "atomic_path" in body.split("\ndef ", 1)[0]
+
+
+# --------------------------------------------------------------------------- dependencies
+
+
+def _norm(name: str) -> str:
+    import re
+
+    return re.sub(r"[-_.]+", "-", name).lower()
+
+
+def test_constraints_pin_the_installed_stack_and_nothing_machine_specific():
+    """constraints.txt (what `make setup` installs through) pins exactly what this venv runs: every
+    installed distribution at its installed version, never the editable package or a local path."""
+    from importlib import metadata
+
+    root = SRC.parents[1]
+    lines = [ln.split("#", 1)[0].strip() for ln in (root / "constraints.txt").read_text().splitlines()]
+    pins = {}
+    for ln in filter(None, lines):
+        assert not ln.startswith("-e") and "@" not in ln and "/" not in ln, f"not portable: {ln}"
+        name, _, version = ln.split(";", 1)[0].partition("==")
+        assert version, f"not an exact pin: {ln}"
+        pins[_norm(name)] = version.strip()
+    assert "kirigami" not in pins
+    installed = {_norm(d.metadata["Name"]): d.version for d in metadata.distributions()}
+    ignore = {"kirigami", "pip", "setuptools", "wheel"}
+    unpinned = sorted(set(installed) - set(pins) - ignore)
+    wrong = sorted(f"{n}: pinned {pins[n]}, installed {installed[n]}" for n in pins if n in installed and installed[n] != pins[n])
+    missing = sorted(set(pins) - set(installed))
+    assert not unpinned, f"installed but not pinned (run `make constraints`): {unpinned}"
+    assert not wrong, f"pins differ from the venv: {wrong}"
+    assert not missing, f"pinned but not installed: {missing}"
+    assert "-c constraints.txt" in (root / "Makefile").read_text()

@@ -1,0 +1,259 @@
+"""Removal: Eq. 8 by hand, strip geometry and its refusals, the squash target, the joint objective, the designs."""
+
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+import xml.etree.ElementTree as ET
+from pathlib import Path
+
+import numpy as np
+import pytest
+import shapely
+import yaml
+
+from design_tables import fast_config, write_cell_table, write_ring_table
+from kirigami import removal
+from kirigami.design import AxisymmetricProblem, PathProblem
+from kirigami.geometry import Sheet
+from kirigami.pattern import write_svg
+from kirigami.strip import eps_total
+from kirigami.tables import load_cell_table, load_ring_table
+from kirigami.targets import Target, TargetError
+
+ROOT = Path(__file__).resolve().parents[1]
+TARGETS = ROOT / "resources" / "targets"
+L, B = 12.0, 0.3
+NS = {"svg": "http://www.w3.org/2000/svg"}
+
+
+@pytest.fixture(scope="module")
+def tables(tmp_path_factory):
+    d = tmp_path_factory.mktemp("tables")
+    return write_cell_table(d / "cell.csv"), write_ring_table(d / "ring.csv")
+
+
+@pytest.fixture(scope="module")
+def cfg():
+    with open(ROOT / "config.yaml") as f:
+        c = yaml.safe_load(f)
+    c["designs"]["optimisers"] = {**fast_config()["designs"]["optimisers"], "methods": ["lbfgsb-multistart"],
+                                  "lbfgsb_starts": 1, "lbfgsb_maxiter": 100}
+    return c
+
+
+@pytest.fixture(scope="module")
+def hoop(cfg):
+    return removal.strip_hoop(cfg, 16 * L / (2 * np.pi))
+
+
+# --------------------------------------------------------------------------- Eq. 8 and the strip rule
+
+
+def test_eq8_by_hand():
+    # the paper's example: L = 12, w_e = 2.64 mm (delta1/L = 0.03), eps_phi = 0.428, eps_phi_e = 3.59
+    assert eps_total(0.428, 3.59, 2.64, L) == pytest.approx((9.36 * 0.428 + 2.64 * 3.59) / 12, abs=1e-14)
+    assert eps_total(0.428, 3.59, 2.64, L) == pytest.approx(1.123640, abs=1e-6)
+    assert removal.strip_width(0.36, L, B, "paper") == pytest.approx(5.28)
+    assert removal.strip_width(0.36, L, B, "tip_to_tip") == pytest.approx(4.98)
+    # a ring row of 16 with one cell removed on each side: (14 * 0.03 + 2 * 3.6) / 16
+    assert removal.ring_hoop(0.03, 3.6, 16, 1) == pytest.approx(0.47625)
+    assert removal.ring_hoop(0.03, 3.6, 16, 0) == pytest.approx(0.03)
+
+
+def test_strip_hoop_is_the_strip_model(cfg, hoop):
+    # P = Pbar / R = 10 kPa at n_phi = 16, the worked example's strip: eps_phi_e = 3.59 at eps_z = 0.054
+    assert hoop.P_MPa == pytest.approx(0.01, rel=1e-3)
+    assert float(hoop(0.054)) == pytest.approx(3.589, abs=2e-3)
+    assert np.isnan(hoop(5.0))
+
+
+def test_strip_rows_follow_eq8(tables, hoop):
+    cells = load_cell_table(tables[0])
+    t = Target("axisymmetric", np.array([[50.0, 0.0], [50.0, 100.0]]))
+    strips = np.array([True, False, True])
+    p = removal.StripAxisymmetricProblem(t, cells, 3, 16, L, strips, hoop, B, "paper")
+    base = AxisymmetricProblem(t, cells, 3, 16, L)
+    u = np.array([0.2, 0.5, 0.9, 0.1, 0.4, 0.7])
+    a, b = p.predict(u), base.predict(u)
+    d1 = b["delta1_over_L"] * L
+    w_e = (L / 2 - 2 * d1) / 2
+    hand = ((L - w_e) * b["eps_phi"] + w_e * hoop(b["eps_z"])) / L
+    np.testing.assert_allclose(a["eps_phi"], np.where(strips, hand, b["eps_phi"]), rtol=1e-13)
+    np.testing.assert_allclose(a["w_e_mm"], np.where(strips, w_e, 0.0))
+    np.testing.assert_allclose(a["z_mm"], b["z_mm"])  # strips do not change the rows' heights
+    assert np.all(a["r_mm"][strips] > 1.3 * base.R)
+
+
+def test_removal_never_makes_an_infeasible_pattern():
+    with pytest.raises(removal.RemovalError, match="not narrower than the cell"):
+        removal.check_strip(12.0, L, 0.24)
+    with pytest.raises(removal.RemovalError, match="not narrower than the cell"):
+        removal.strip_rect(0, 0.0, 6.0, L, 13.0, 0.24)
+    with pytest.raises(removal.RemovalError, match="delta1 hinges"):
+        removal.check_strip(5.6, L, 0.36)          # L/2 - 2 delta1 = 5.28
+    with pytest.raises(removal.RemovalError, match="must be > 0"):
+        removal.check_strip(0.0, L, 0.36)
+    with pytest.raises(removal.RemovalError, match="strip rule"):
+        removal.strip_width(0.36, L, B, "wide")
+    with pytest.raises(removal.RemovalError, match="even number"):
+        removal.strip_cells(15)
+    with pytest.raises(removal.RemovalError, match="m <="):
+        removal.removed_columns(0, 16, 4)
+    # every delta1 of the design range leaves room for the per-row strip
+    for rule in removal.STRIP_RULES:
+        w = removal.strip_width(np.linspace(0.02, 0.18, 9) * L, L, B, rule)
+        assert np.all((w > 0) & (w < L / 2))
+
+
+def test_constant_w_e_bounds_the_strip_rows_hinges(tables, hoop):
+    cells = load_cell_table(tables[0])
+    t = Target("axisymmetric", np.array([[50.0, 0.0], [50.0, 100.0]]))
+    p = removal.StripAxisymmetricProblem(t, cells, 2, 16, L, [True, False], hoop, B, "paper", w_e_const=2.53)
+    assert p.hi[2] == pytest.approx((6 - 5.06) / 2 / L) and p.hi[3] == pytest.approx(0.18)
+    with pytest.raises(removal.RemovalError, match="fits no cell"):
+        removal.StripAxisymmetricProblem(t, cells, 2, 16, L, [True, False], hoop, B, "paper", w_e_const=2.9)
+
+
+def test_removed_cells_are_symmetric_about_the_bending_plane():
+    for stiff in (0, 8):
+        for m in (1, 2, 3):
+            cols = removal.removed_columns(stiff, 16, m)
+            assert len(cols) == 2 * m and stiff not in cols
+            # reflection about the stiff cell's centre maps column c to 2 stiff - c
+            assert sorted((2 * stiff - c) % 16 for c in cols) == cols
+    assert removal.removed_columns(0, 16, 1) == [4, 12]
+
+
+# --------------------------------------------------------------------------- cut file
+
+
+def _path_polygons(d: str) -> list[np.ndarray]:
+    out = []
+    for sub in re.split(r"(?=M)", d.strip()):
+        pts = re.findall(r"(-?\d+(?:\.\d+)?),(-?\d+(?:\.\d+)?)", sub)
+        if pts:
+            out.append(np.array(pts, dtype=float))
+    return out
+
+
+def test_svg_cuts_out_the_strips(tmp_path):
+    H = np.array([12.0, 18.0, 9.0])
+    d1 = np.array([0.24, 0.6, 1.2])
+    n_phi = 4
+    sheet = Sheet(L=L, b=B, delta2=0.36, H=H, delta1=np.repeat(d1[:, None], n_phi, 1))
+    w_e = removal.strip_width(d1, L, B) / 2
+    strips = np.array([True, False, True])
+    rects = removal._strip_rects(H, d1, w_e, strips, n_phi, L, B)
+    assert len(rects) == 2 * len(removal.strip_cells(n_phi))
+    write_svg(sheet, tmp_path / "cut.svg", removed=rects)
+    root = ET.parse(tmp_path / "cut.svg").getroot()
+    Ht = sheet.height
+    polys = [shapely.Polygon(np.column_stack([p[:, 0], Ht - p[:, 1]]))
+             for e in root.findall(".//svg:g[@id='removed']/svg:path", NS) for p in _path_polygons(e.get("d"))]
+    area = sum(p.area for p in polys)
+    assert area == pytest.approx(sum(len(removal.strip_cells(n_phi)) * 2 * w_e[i] * H[i] for i in np.flatnonzero(strips)),
+                                 rel=1e-6)
+    # each removed strip is 2 w_e wide, its row tall, centred at L/4 of an even cell
+    for p in polys:
+        x0, y0, x1, y1 = p.bounds
+        i = int(np.searchsorted(sheet.row_bottoms, y0 + 1e-6) - 1)
+        assert x1 - x0 == pytest.approx(2 * w_e[i], abs=1e-3) and y1 - y0 == pytest.approx(H[i], abs=1e-3)
+        assert ((x0 + x1) / 2 - L / 4) / L == pytest.approx(round(((x0 + x1) / 2 - L / 4) / L)) and \
+            round(((x0 + x1) / 2 - L / 4) / L) % 2 == 0
+    # no slit is left inside a removed strip
+    cut = shapely.union_all([shapely.box(*r) for r in rects]).buffer(-1e-3)
+    for e in root.findall(".//svg:g[@id='slits']/svg:path", NS):
+        for p in _path_polygons(e.get("d")):
+            pts = shapely.points(np.column_stack([p[:, 0], Ht - p[:, 1]]))
+            assert not np.any(shapely.contains(cut, pts))
+
+
+# --------------------------------------------------------------------------- targets
+
+
+def test_squash_and_calabash_targets_load():
+    t = removal.load_squash_target(TARGETS / "squash.csv")
+    R = 16 * L / (2 * np.pi)
+    assert t.joint_z == pytest.approx(130.0) and t.bulb.points[:, 0].max() / R == pytest.approx(1.95, abs=0.01)
+    assert np.allclose(t.neck.points[0], 0.0) and t.neck_radius[-1] / R == pytest.approx(1.45, abs=1e-3)
+    np.testing.assert_allclose(t.neck_in_frame[0], [0.0, 130.0])
+    from kirigami.targets import load_target
+
+    c = load_target(TARGETS / "calabash.csv", "axisymmetric")
+    assert c.points[:, 0].max() / R > 1.45 and c.height == pytest.approx(200.0)
+
+
+def test_make_targets_reproduces_squash_and_calabash(tmp_path):
+    subprocess.run([sys.executable, str(TARGETS / "make_targets.py"), str(tmp_path)], check=True, capture_output=True)
+    for name in ("squash.csv", "calabash.csv", "jar.csv", "hook.csv"):
+        assert (tmp_path / name).read_bytes() == (TARGETS / name).read_bytes(), name
+
+
+@pytest.mark.parametrize("text, match", [
+    ("x,z,r\n", "header"),
+    ("part,x,z,r\nbulb,0,0,40\nbulb,0,10,50\nneck,0,12,31\nneck,5,20,31\n", "must start at the bulb's top"),
+    ("part,x,z,r\nbulb,0,0,40\nbulb,1,10,50\nneck,0,10,31\nneck,5,20,31\n", "axisymmetric"),
+    ("part,x,z,r\nbulb,0,0,40\nbulb,0,10,50\nstem,0,10,31\n", "not 'bulb' or 'neck'"),
+    ("part,x,z,r\nneck,0,0,31\nneck,0,5,31\nbulb,0,0,40\nbulb,0,10,50\n", "followed by neck"),
+    ("part,x,z,r\nbulb,0,0,40\nbulb,0,10,50\nneck,0,10,-1\nneck,5,20,31\n", "r = -1"),
+    ("part,x,z,r\nbulb,0,0,40\nbulb,0,10,50\nneck,0,10,31\nneck,0,10,31\n", "repeats"),
+])
+def test_squash_target_refuses_bad_files(tmp_path, text, match):
+    (tmp_path / "s.csv").write_text(text)
+    with pytest.raises(TargetError, match=match):
+        removal.load_squash_target(tmp_path / "s.csv")
+
+
+# --------------------------------------------------------------------------- the joint objective
+
+
+def test_joint_objective_reduces_to_the_two_separate_ones(tables, hoop):
+    cells = load_cell_table(tables[0])
+    ring = load_ring_table(tables[1], 0.5, 0.18)
+    t = removal.load_squash_target(TARGETS / "squash.csv")
+    bulb = removal.StripAxisymmetricProblem(t.bulb, cells, 4, 16, L, [False, True, True, False], hoop, B)
+    neck = PathProblem(t.neck, ring, 5, 16, L, cells)
+    rng = np.random.default_rng(0)
+    U = rng.uniform(size=(7, bulb.n_var + neck.n_var))
+    dec = removal.JointSquashProblem(bulb, neck, coupled=False)
+    np.testing.assert_allclose(dec.objective(U), bulb.objective(U[:, :8]) + neck.objective(U[:, 8:]), rtol=1e-14)
+    np.testing.assert_allclose(dec.objective(U, 0.1), bulb.objective(U[:, :8], 0.1) + neck.objective(U[:, 8:], 0.1),
+                               rtol=1e-13)
+    # coupled: the neck at the bulb's predicted top, one size term for the whole length
+    joint = removal.JointSquashProblem(bulb, neck, coupled=True)
+    from kirigami.design import polyline_distance
+
+    for u in U:
+        pa, pp = bulb.predict(u[:8]), neck.predict(u[8:])
+        da = polyline_distance(np.column_stack([pa["r_mm"], pa["z_mm"]]), bulb.polyline).sum()
+        dp = polyline_distance(np.column_stack([pp["x_mm"], pp["z_mm"] + pa["z_top_mm"]]), t.neck_in_frame).sum()
+        size = abs(pa["z_top_mm"] + pp["length_mm"] - t.bulb.height - t.neck.length)
+        assert joint.objective(u) == pytest.approx(da + dp + size, rel=1e-12)
+        # when the bulb lands on its height the two frames agree: the coupled distances are the separate ones
+    sa, sp = bulb.terms(U[0, :8]), neck.terms(U[0, 8:])
+    assert joint.terms(U[0])["bulb"] == sa and joint.terms(U[0])["neck"] == sp
+
+
+# --------------------------------------------------------------------------- designs end to end (fixture tables)
+
+
+def test_squash_and_calabash_end_to_end(tables, cfg, tmp_path):
+    c = {**cfg, "removal": {**cfg["removal"], "squash": {**cfg["removal"]["squash"], "bulb_rows": 6, "neck_rows": 23},
+                             "calabash": {**cfg["removal"]["calabash"], "rows": 10}}}
+    s = removal.run_squash(c, TARGETS / "squash.csv", tables[0], tables[1], tmp_path / "squash", tmp_path / "squash")
+    for f in ("design.csv", "design_first.csv", "design_joint.csv", "summary.json", "cut_pattern.svg", "shape.vtp"):
+        assert (tmp_path / "squash" / f).is_file(), f
+    assert (tmp_path / "squash.png").is_file() and (tmp_path / "squash.pdf").is_file()
+    mm = s["mismatch_mm"]
+    assert s["strip_rows"], "the bulb is twice R wide: it needs strips"
+    assert mm["improved"]["silhouette_mm"] < mm["first"]["silhouette_mm"]
+    assert s["neck_removed_rows"] and max(s["neck_removed_rows"]) == 22  # the bulge is at the tip
+    assert s["joint"]["objective_mm"] <= s["joint"]["two_step_objective_mm"] + 1e-9
+    ET.parse(tmp_path / "squash" / "cut_pattern.svg")
+    k = removal.run_calabash(c, TARGETS / "calabash.csv", tables[0], tmp_path / "calabash", tmp_path / "calabash")
+    assert k["strip_rows"] and k["improved"]["shape_mismatch_mm"] < k["first"]["shape_mismatch_mm"]
+    summ = json.loads((tmp_path / "calabash" / "summary.json").read_text())
+    assert summ["n_phi"] == 16 and summ["n_rows"] == 10

@@ -1,0 +1,70 @@
+"""Off-screen renders (kirigami.render): the cut file read back, wrapped on the cylinder, a picture that is not blank."""
+
+import json
+
+import numpy as np
+import pytest
+
+from kirigami import pattern, render, shape
+from kirigami.geometry import Sheet
+from kirigami.targets import Target
+
+
+@pytest.fixture
+def sheet():
+    return Sheet(L=12.0, b=0.3, delta2=0.36, H=np.array([6.0, 9.0, 12.0]),
+                 delta1=np.array([[0.36] * 8, [0.6] * 8, [1.2] * 8]))
+
+
+def test_cut_file_read_back(sheet, tmp_path):
+    n = pattern.write_svg(sheet, tmp_path / "cut.svg")
+    cut = render.read_cut_file(tmp_path / "cut.svg")
+    assert cut["slits"].shape == (n, 2, 2)
+    assert np.isclose(cut["width"], sheet.width) and np.isclose(cut["height"], sheet.height)
+    xy = cut["slits"].reshape(-1, 2)
+    assert xy[:, 0].min() >= -1e-6 and xy[:, 0].max() <= sheet.width + 1e-6
+    assert xy[:, 1].min() >= -1e-6 and xy[:, 1].max() <= sheet.height + 1e-6
+    # an inner horizontal slit of row 1 (delta1 = 0.6): centre segment L - b - 2 delta1 - b long
+    seg = cut["slits"]
+    length = np.linalg.norm(seg[:, 1] - seg[:, 0], axis=1)
+    horiz = np.abs(seg[:, 1, 1] - seg[:, 0, 1]) < 1e-6
+    mid_row = horiz & np.isclose(seg[:, 0, 1], 6.0 + 9.0 / 2, atol=1e-3)
+    assert mid_row.any() and np.allclose(length[mid_row], 12.0 - 0.3 - 2 * 0.6 - 0.3, atol=1e-3)
+
+
+def test_wrap_puts_column_zero_at_angle_zero():
+    p = render.wrap([[6.0, 1.0], [6.0 + 24.0, 2.0]], W=96.0, L=12.0, radius=2.0)
+    assert np.allclose(p[0], [2.0, 0.0, 1.0]) and np.allclose(p[1], [0.0, 2.0, 2.0])
+
+
+def test_render_is_not_blank(sheet, tmp_path):
+    R = sheet.width / (2 * np.pi)
+    r = R * np.array([1.05, 1.3, 1.1])
+    z = np.array([3.5, 13.0, 26.0])
+    shape.save(shape.axisymmetric_shape(r, z, 33.0), tmp_path / "shape.vtp")
+    pattern.write_svg(sheet, tmp_path / "cut.svg")
+    target = Target("axisymmetric", np.column_stack([[r[0], r[1], r[2], r[2]], [0.0, 13.0, 26.0, 33.0]]), "t")
+    img = render.render_design(tmp_path / "shape.vtp", tmp_path / "cut.svg", tmp_path / "r.png", 12.0, target,
+                               title="test", window=(640, 400))
+    assert img.shape[:2] == (400, 640)
+    assert 0.05 < render.nonblank_fraction(img) < 0.9
+    assert img.std() > 10
+    from PIL import Image
+
+    png = np.asarray(Image.open(tmp_path / "r.png"))
+    assert png.shape[:2] == (400, 640) and render.nonblank_fraction(png) > 0.05
+    # the cuts are drawn: the cut colour appears
+    red = np.array([0xb2, 0x18, 0x2b])
+    assert (np.abs(png[..., :3].astype(int) - red).max(axis=-1) < 60).sum() > 20
+
+
+def test_render_named_reads_the_design_folder(sheet, tmp_path):
+    d = tmp_path / "designs" / "hooky"
+    x, z = np.array([0.0, 2.0, 8.0]), np.array([6.0, 12.0, 17.0])
+    shape.save(shape.path_shape(x, z, np.full(3, 16.0)), d / "shape.vtp")
+    pattern.write_svg(Sheet(L=12.0, b=0.3, delta2=0.36, H=np.full(3, 6.0), delta1=np.full((3, 8), 0.36)),
+                      d / "cut_pattern.svg")
+    (d / "summary.json").write_text(json.dumps({"name": "hooky", "kind": "balloon", "n_rows": 3, "n_phi": 8,
+                                                "P_kPa": 20.0}))
+    img = render.render_named("hooky", d, tmp_path / "render_hooky.png", 12.0)
+    assert render.nonblank_fraction(img) > 0.05 and (tmp_path / "render_hooky.png").is_file()
