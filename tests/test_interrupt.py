@@ -93,8 +93,14 @@ def test_interrupted_sweep_resumes_without_recomputing_or_partial_files(tmp_path
                 pytest.fail("no cell record after 90 s:\n" + log1.read_text()[-3000:])
             time.sleep(0.05)
         time.sleep(0.2)  # into the solve of the next point
-        os.killpg(proc.pid, signal.SIGINT)
-        proc.wait(timeout=60)
+        # Ctrl-C, repeated until Snakemake gives up (a single one can land while it is between jobs)
+        deadline = time.monotonic() + 60
+        while proc.poll() is None and time.monotonic() < deadline:
+            os.killpg(proc.pid, signal.SIGINT)
+            try:
+                proc.wait(timeout=0.5)
+            except subprocess.TimeoutExpired:
+                pass
     finally:
         if proc.poll() is None:  # only the group this test started
             os.killpg(proc.pid, signal.SIGKILL)

@@ -62,32 +62,14 @@ def _existing_file(path: str | Path | None, what: str) -> Path | None:
 
 def reach_warnings(kind: str, target_path: Path, rows: int, n_phi: int, cfg: dict, cell: Path | None,
                    ring: Path | None) -> list[str]:
-    """Check the target against what the tables can reach before optimising (:func:`targets.check_reach`).
-
-    Axisymmetric: radii ``R (1 + eps_phi)`` over the converged cell table and heights ``rows x H (1 + eps_z)``;
-    path: lengths ``rows x H_ring (1 + eps_z)`` over the converged ring table.  Raises
-    :class:`~kirigami.targets.TargetError` for a target entirely out of reach.
-    """
-    import math
-
-    import numpy as np
-
+    """:func:`kirigami.design.reach_warnings` on the files the command was given."""
+    from .design import reach_warnings as check
     from .tables import load_cell_table, load_ring_table
-    from .targets import check_reach, load_target
+    from .targets import load_target
 
-    L = cfg["geometry"]["L_mm"]
-    target = load_target(target_path, kind)
-    if kind == "axisymmetric":
-        cells = load_cell_table(cell)
-        ok = cells.converged
-        R = n_phi * L / (2 * math.pi)
-        ep = cells.eps_phi[ok]
-        h = (cells.H_over_L[:, None] * L * (1 + cells.eps_z))[ok]
-        return check_reach(target, radius=(R * (1 + ep.min()), R * (1 + ep.max())),
-                           size=(rows * h.min(), rows * h.max()), R=R, L=L)
-    table = load_ring_table(ring, cfg["ring"]["H_over_L"], cfg["ring"]["stiff_delta1_over_L"])
-    h = table.H_over_L * L * (1 + table.eps_z[table.converged])
-    return check_reach(target, size=(rows * float(np.min(h)), rows * float(np.max(h))))
+    cells = load_cell_table(cell) if kind == "axisymmetric" else None
+    table = load_ring_table(ring, cfg["ring"]["H_over_L"], cfg["ring"]["stiff_delta1_over_L"]) if kind == "path" else None
+    return check(kind, load_target(target_path, kind), rows, n_phi, cfg, cells, table)
 
 
 def add_design_arguments(p: argparse.ArgumentParser) -> None:

@@ -96,7 +96,7 @@ import numpy as np
 from . import fem, geometry, linsolve
 from .logs import atomic_path, write_csv, write_json
 from .newton import NewtonSettings, solve_path
-from .periodic import Materials
+from .periodic import Materials, write_sheet_vtu
 
 log = logging.getLogger("kirigami")
 
@@ -541,16 +541,8 @@ class ColumnProblem:
 
     def write_vtu(self, z: np.ndarray, path) -> None:
         """Reference mesh with both displacement fields, the plastic mask and ``lam_phi(Y)`` of each vertex's height."""
-        mesh = self.sm.mesh
-        f = self.nodal_fields(z)
-        region = np.zeros(mesh.t.shape[1], dtype=np.int32)
-        region[np.asarray(mesh.subdomains["plastic"])] = 1
-        pts = np.c_[mesh.p.T, np.zeros(mesh.p.shape[1])]
-        point_data = {k: np.c_[v, np.zeros(len(v))] for k, v in f.items()}
-        point_data["lam_phi_of_Y"] = self.lam_at(z, mesh.p[1])
-        with atomic_path(path) as tmp:
-            meshio.write(str(tmp), meshio.Mesh(pts, [("triangle", mesh.t.T)], point_data=point_data,
-                                               cell_data={"plastic": [region]}), file_format="vtu")
+        fields = {**self.nodal_fields(z), "lam_phi_of_Y": self.lam_at(z, self.sm.mesh.p[1])}
+        write_sheet_vtu(self.sm.mesh, fields, path)
 
     def write_profile_vtu(self, z: np.ndarray, path) -> None:
         """The FE meridian ``(r(Y), 0, z(Y))`` at the edge DOFs as a VTU polyline, with ``Y``, ``lam_phi``, ``s``."""

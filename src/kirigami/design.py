@@ -632,6 +632,28 @@ def summary(design: Design, cfg: dict, target: Target, tables: dict[str, tuple])
     return out
 
 
+def reach_warnings(kind: str, target: Target, rows: int, n_phi: int, cfg: dict, cells: CellTable | None,
+                   ring: RingTable | None) -> list[str]:
+    """Can the tables reach ``target`` at all (:func:`targets.check_reach`)?  Warnings, or a refusal.
+
+    Axisymmetric: radii ``R (1 + eps_phi)`` over the converged cell table and heights
+    ``rows x H (1 + eps_z)``; path: lengths ``rows x H_ring (1 + eps_z)`` over the converged ring
+    table.  Raises :class:`~kirigami.targets.TargetError` for a target entirely out of reach.
+    """
+    from .targets import check_reach
+
+    L = cfg["geometry"]["L_mm"]
+    if kind == "axisymmetric":
+        ok = cells.converged
+        R = n_phi * L / (2 * np.pi)
+        ep = cells.eps_phi[ok]
+        h = (cells.H_over_L[:, None] * L * (1 + cells.eps_z))[ok]
+        return check_reach(target, radius=(R * (1 + ep.min()), R * (1 + ep.max())),
+                           size=(rows * h.min(), rows * h.max()), R=R, L=L)
+    h = ring.H_over_L * L * (1 + ring.eps_z[ring.converged])
+    return check_reach(target, size=(rows * float(np.min(h)), rows * float(np.max(h))))
+
+
 def run_design(name: str, target_path: str | Path, kind: str, n_rows: int, n_phi: int, cfg: dict,
                design_dir: str | Path, figure_stem: str | Path, cell_table: str | Path | None = None,
                ring_table: str | Path | None = None) -> Design:
@@ -651,6 +673,9 @@ def run_design(name: str, target_path: str | Path, kind: str, n_rows: int, n_phi
     if ring_table is not None and kind == "path":
         ring = load_ring_table(ring_table, cfg["ring"]["H_over_L"], cfg["ring"]["stiff_delta1_over_L"])
         tables["ring"] = (ring_table, ring)
+    if (kind == "axisymmetric" and cells is not None) or (kind == "path" and ring is not None):
+        for warning in reach_warnings(kind, target, n_rows, n_phi, cfg, cells, ring):
+            log.warning("design %s: %s", name, warning)
     design = build_design(name, target, kind, n_rows, n_phi, cfg, cells, ring)
     design_dir = Path(design_dir)
     write_csv(design_dir / "design.csv", design.rows())
