@@ -46,7 +46,13 @@ def snakemake(cwd: Path, log: Path, *extra: str, **kw) -> subprocess.Popen:
     env = {**os.environ, "MKL_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
     with open(log, "w") as f:
         return subprocess.Popen(SNAKEMAKE + ["-c1", "--configfile", "tiny.yaml", "--nocolor", *extra, *TARGETS], cwd=cwd,
-                                env=env, stdout=f, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL, **kw)
+                                env=env, stdout=f, stderr=subprocess.STDOUT, stdin=subprocess.DEVNULL,
+                                preexec_fn=_default_sigint, **kw)
+
+
+def _default_sigint() -> None:
+    """Let Ctrl-C through: a test run started in the background (CI) inherits SIGINT ignored."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 JOB = re.compile(r"rule cell_point:\n(?:\s+\w+: .*\n)*?\s+output: (\S+)\n(?:\s+\w+: .*\n)*?\s+jobid: (\d+)")

@@ -3,20 +3,6 @@
 # squash's bulb, the calabash: designs/<name>/design.csv written by the removal rules).
 
 
-def _column_spec(name):
-    d = config["designs"].get(name)
-    if name in DESIGNS and isinstance(d, dict) and d.get("kind") == "axisymmetric":
-        return {"n_phi": d["n_phi"], "target": d["target"]}
-    r = config.get("removal", {}).get(name)
-    if isinstance(r, dict) and "target" in r and "n_phi" in r:
-        return {"n_phi": r["n_phi"], "target": r["target"]}
-    return None
-
-
-COLUMN_SPECS = {n: s for n in config["column"]["designs"] if (s := _column_spec(n)) is not None}
-COLUMN_DESIGNS = list(COLUMN_SPECS)
-
-
 rule column_check:
     input:
         design=f"{OUT}/designs/{{name}}/design.csv",

@@ -34,3 +34,17 @@ def design_inputs(wildcards):
     if spec["kind"] == "path":
         inputs["ring_table"] = f"{OUT}/tables/ring.csv"
     return inputs
+
+
+def _column_spec(name):
+    d = config["designs"].get(name)
+    if name in DESIGNS and isinstance(d, dict) and d.get("kind") == "axisymmetric":
+        return {"n_phi": d["n_phi"], "target": d["target"]}
+    r = config.get("removal", {}).get(name)
+    if isinstance(r, dict) and "target" in r and "n_phi" in r:
+        return {"n_phi": r["n_phi"], "target": r["target"]}
+    return None
+
+
+COLUMN_SPECS = {n: s for n in config["column"]["designs"] if (s := _column_spec(n)) is not None}
+COLUMN_DESIGNS = list(COLUMN_SPECS)
