@@ -78,8 +78,3 @@ class DirectSolver:
             self._analysed = True
         ps.set_phase(23)
         return ps._call_pardiso(A, rhs)
-
-
-def solve(K: sp.csr_matrix, b: np.ndarray, method: str = "auto") -> np.ndarray:
-    """One-off ``K x = b``."""
-    return DirectSolver(method)(K, b)

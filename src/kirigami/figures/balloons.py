@@ -19,7 +19,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from .cell import save  # noqa: E402
+from . import save  # noqa: E402
 
 
 def plot_balloons(design_dirs, png, pdf=None) -> None:

@@ -9,7 +9,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from ..logs import atomic_path
+from . import save
 
 
 def strain_grids(table: pd.DataFrame):
@@ -20,16 +20,6 @@ def strain_grids(table: pd.DataFrame):
              for k in ("eps_z", "eps_phi")}
     conv = table.pivot(index="H_over_L", columns="delta1_over_L", values="converged").reindex(index=H, columns=d1)
     return d1, H, {k: v.to_numpy(float) for k, v in pivot.items()}, conv.to_numpy(bool)
-
-
-def save(fig, png, pdf) -> None:
-    """Write a figure as PNG (200 dpi) and PDF, atomically."""
-    for path in (png, pdf):
-        if path is None:
-            continue
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=200, bbox_inches="tight", format=str(path).rsplit(".", 1)[-1])
-    plt.close(fig)
 
 
 def plot_cell_strains(table_csv, png, pdf=None, title_suffix="") -> None:

@@ -20,16 +20,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from ..logs import atomic_path  # noqa: E402
-
-
-def _save(fig, png, pdf) -> None:
-    for path, fmt in ((png, "png"), (pdf, "pdf")):
-        if path is None:
-            continue
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, format=fmt, dpi=200, bbox_inches="tight")
-    plt.close(fig)
+from . import save  # noqa: E402
 
 
 def target_profile(path) -> np.ndarray:
@@ -92,4 +83,4 @@ def plot_superposition(names, check_csvs, check_jsons, targets, png, pdf=None) -
         ax_d.legend(fontsize=6.5)
     fig.suptitle("Superposition of single rows against the column FE (DESIGN.md section 8)", fontsize=10)
     fig.tight_layout()
-    _save(fig, png, pdf)
+    save(fig, png, pdf)

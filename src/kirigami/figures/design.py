@@ -13,28 +13,27 @@ against ``n_z``, one curve per ``n_phi`` (the paper's Fig. S12).
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from ..logs import atomic_path  # noqa: E402
-
-
-def _save(fig, stem) -> None:
-    stem = Path(stem)
-    for fmt in ("png", "pdf"):
-        with atomic_path(stem.with_name(stem.name + "." + fmt)) as tmp:
-            fig.savefig(tmp, format=fmt, dpi=200, bbox_inches="tight")
-    plt.close(fig)
+from . import save_stem  # noqa: E402
 
 
 def _objectives_text(design) -> str:
     return "\n".join(f"{k}{' (kept)' if k == design.best else ''}: {r.objective:.4g} mm, "
                      f"{r.evaluations} evals, {r.wall_time_s:.1f} s" for k, r in design.runs.items())
+
+
+def profile_axes(ax, R: float) -> None:
+    """A meridian plot ``(+-r, z)`` at true scale, the deflated radius ``R`` marked on both sides."""
+    for s in (1, -1):
+        ax.axvline(s * R, color="0.7", lw=0.6, ls=":")
+    ax.set_xlabel("r (mm)")
+    ax.set_ylabel("z (mm)")
+    ax.set_aspect("equal")
 
 
 def _axisymmetric(design, target, axes) -> None:
@@ -50,11 +49,7 @@ def _axisymmetric(design, target, axes) -> None:
         ax.plot(s * r_line, z_line, color="C0", lw=1.2, ls="--", label="predicted" if s == 1 else None)
         ax.plot(s * p["r_mm"], p["z_mm"], "o", color="C0", ms=4, label="rows $(r^i, z^i)$" if s == 1 else None)
     ax.axhline(p["z_top_mm"], color="C0", lw=0.6, ls=":")
-    for s in (1, -1):
-        ax.axvline(s * R, color="0.7", lw=0.6, ls=":")
-    ax.set_xlabel("r (mm)")
-    ax.set_ylabel("z (mm)")
-    ax.set_aspect("equal")
+    profile_axes(ax, R)
     ax.set_title(f"(a) {design.name}: target and predicted profile\n$n_z$ = {design.problem.n_rows}, "
                  f"$n_\\varphi$ = {design.problem.n_phi}, R = {R:.1f} mm", fontsize=10)
     ax.legend(fontsize=7, loc="lower center")
@@ -122,7 +117,7 @@ def plot_design(design, target, stem) -> None:
     axes.append(fig.add_subplot(gs[0, 2], sharey=axes[1]))
     (_axisymmetric if design.kind == "axisymmetric" else _path)(design, target, axes)
     fig.text(0.5, -0.02, _objectives_text(design), ha="center", va="top", fontsize=8, family="monospace")
-    _save(fig, stem)
+    save_stem(fig, stem)
 
 
 def plot_resolution(frame, stem) -> None:
@@ -143,4 +138,4 @@ def plot_resolution(frame, stem) -> None:
             ax.set_yscale("log")
     a.legend(fontsize=8)
     fig.suptitle("jar resolution: target kept in units of R = $n_\\varphi$ L / 2$\\pi$", fontsize=10)
-    _save(fig, stem)
+    save_stem(fig, stem)

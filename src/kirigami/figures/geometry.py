@@ -19,18 +19,11 @@ from matplotlib.patches import Patch, Polygon, Rectangle  # noqa: E402
 from shapely.geometry import LineString  # noqa: E402
 
 from ..geometry import Sheet, sheet_slits, unit_cell  # noqa: E402
-from ..logs import atomic_path  # noqa: E402
+from . import save  # noqa: E402
 from ..mesh import mesh_sheet  # noqa: E402
 
 PLASTIC, NEIGHBOUR, VOID, EDGE = "0.55", "0.82", "white", "0.15"
 ARROW = "C3"
-
-
-def _save(fig, png, pdf) -> None:
-    for path, fmt in ((png, "png"), (pdf, "pdf")):
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, format=fmt, dpi=200, bbox_inches="tight")
-    plt.close(fig)
 
 
 def _dimension(ax, p, q, label, side=(0.0, 0.0), **text) -> None:
@@ -149,7 +142,7 @@ def plot_geometry(L, H, delta1, delta2, b, out_png, out_pdf, *, mesh_sizes=(0.12
     for ax in (ax_z1, ax_z2, ax_m1, ax_m2):
         ax.tick_params(labelsize=7)
     fig.tight_layout()
-    _save(fig, out_png, out_pdf)
+    save(fig, out_png, out_pdf)
 
 
 def plot_geometry_from_config(cfg: dict, out_png, out_pdf, H_over_L: float = 1.0, d1_over_L: float = 0.10) -> None:

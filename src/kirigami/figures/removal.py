@@ -17,7 +17,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .design import _save  # noqa: E402
+from . import save_stem  # noqa: E402
+from .design import profile_axes  # noqa: E402
 
 
 def _outline(ax, poly, **kw):
@@ -75,7 +76,7 @@ def plot_squash(target, shapes: dict, mismatch: dict, R: float, stem, bulbs: dic
         ax.set_ylabel("z (mm)")
         ax.legend(fontsize=6, loc="lower right")
     fig.suptitle(f"squash, $n_\\varphi$ = 16, R = {R:.2f} mm", fontsize=10)
-    _save(fig, stem)
+    save_stem(fig, stem)
 
 
 def plot_calabash(first, improved, target, stem) -> None:
@@ -98,11 +99,7 @@ def plot_calabash(first, improved, target, stem) -> None:
     st = p["strip"]
     ax.plot(p["r_mm"][st], p["z_mm"][st], "s", color="C3", ms=4, label="row with strips")
     ax.plot(p["r_mm"][~st], p["z_mm"][~st], "o", color="C1", ms=3)
-    for s in (1, -1):
-        ax.axvline(s * R, color="0.7", lw=0.6, ls=":")
-    ax.set_aspect("equal")
-    ax.set_xlabel("r (mm)")
-    ax.set_ylabel("z (mm)")
+    profile_axes(ax, R)
     ax.set_title(f"(a) calabash: $n_z$ = {improved.problem.n_rows}, $n_\\varphi$ = {improved.problem.n_phi}, "
                  f"R = {R:.2f} mm", fontsize=10)
     ax.legend(fontsize=7, loc="lower center")
@@ -119,7 +116,7 @@ def plot_calabash(first, improved, target, stem) -> None:
     for i in np.flatnonzero(st):
         a2.text(p["delta1_over_L"][i], i, f" $2w_e$ = {2 * p['w_e_mm'][i]:.2f} mm", va="center", fontsize=6)
     a1.set_title("(b) design map (red: strips in every 2nd cell)", fontsize=9, loc="left")
-    _save(fig, stem)
+    save_stem(fig, stem)
 
 
 def plot_supercell(frame, stem) -> None:
@@ -145,4 +142,4 @@ def plot_supercell(frame, stem) -> None:
     b.set_ylabel(r"$\varepsilon_z$")
     b.set_title(r"(b) axial strain (Eq. 8 keeps the intact cell's)", fontsize=10)
     b.legend(fontsize=7)
-    _save(fig, stem)
+    save_stem(fig, stem)

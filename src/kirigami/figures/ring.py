@@ -9,7 +9,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from .cell import save
+from . import save
 
 
 def plot_ring(table_csv, png, pdf=None) -> None:

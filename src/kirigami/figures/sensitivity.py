@@ -8,7 +8,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import pandas as pd
 
-from .cell import save
+from . import save
 
 
 def plot_k_sensitivity(table_csv, png, pdf=None) -> None:

@@ -15,14 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .. import strip  # noqa: E402
-from ..logs import atomic_path  # noqa: E402
-
-
-def _save(fig, png, pdf) -> None:
-    for path, fmt in ((png, "png"), (pdf, "pdf")):
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, format=fmt, dpi=200, bbox_inches="tight")
-    plt.close(fig)
+from . import save  # noqa: E402
 
 
 def _curve(ax, lam_z, mu, Jm, t, r, P_op, lam_op) -> None:
@@ -91,4 +84,4 @@ def plot_gent(cfg: dict, s: dict, png, pdf) -> None:
     _curve(a, lam_z, mu, s["Jm"], t, r, ex["P_kPa"] * strip.KPA, 1.0 + s["eps_phi_e"])
     _sensitivity(b, s)
     fig.tight_layout()
-    _save(fig, png, pdf)
+    save(fig, png, pdf)
