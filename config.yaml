@@ -42,7 +42,7 @@ solver:
   linear_solver: auto       # auto (pardiso if installed, else superlu) | pardiso | superlu
   newton_rtol: 1.0e-8       # on the residual norm relative to the load's
   newton_max_iter: 25
-  load_steps: 8             # initial number of equal load increments
+  load_steps: 1             # initial number of equal load increments (the ramp cuts back on failure)
   min_load_increment: 1.0e-4  # cut-back floor, as a fraction of Pbar
   max_cutbacks: 12
 

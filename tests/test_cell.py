@@ -35,12 +35,17 @@ def test_cut_cell_residual_and_tangent_match_finite_differences(cfg):
 
 
 def test_tangent_is_symmetric(cfg):
+    """The assembler stores the upper triangle only: that is exact because every element tangent is symmetric."""
     cfg = coarse(cfg)
     prob = cell.cell_problem(cfg, cell.build_mesh(cfg, 1.0, 0.06))
-    z = prob.z0.copy()
-    z[prob.macro] = [1.1, 0.0, 1.05]
-    K = prob.assemble(z, 1.0)[2]
-    assert abs(K - K.T).max() <= 1e-10 * abs(K).max()
+    z = prob.z0 + 1e-3 * np.random.default_rng(0).standard_normal(prob.n)
+    z[prob.macro] = [1.1, 0.01, 1.05]
+    ze = np.append(z, 0.0)
+    for term in prob.terms:
+        K_e = term.assemble(ze)[2]
+        assert np.abs(K_e - K_e.transpose(0, 2, 1)).max() <= 1e-12 * np.abs(K_e).max(), term.name
+    K = prob.assemble(z, 1.0)[2].full()
+    assert abs(K - K.T).max() == 0.0
 
 
 def test_plastic_area_is_the_cell_less_its_slits(cfg):

@@ -46,7 +46,10 @@ def test_volume_term_and_total_potential_match_finite_differences(two_rows):
     assert fd == pytest.approx(r @ v, rel=1e-5)
     dr = (prob.assemble(z + h * v, 0.8)[1] - prob.assemble(z - h * v, 0.8)[1]) / (2 * h)
     assert np.linalg.norm(dr - Kt @ v) <= 1e-5 * np.linalg.norm(Kt @ v)
-    assert abs(Kt - Kt.T).max() <= 1e-10 * abs(Kt).max()
+    ze = np.append(z, 0.0)  # the assembler keeps the upper triangle: every element tangent must be symmetric
+    for term in prob.terms:
+        K_e = term.assemble(ze)[2]
+        assert np.abs(K_e - K_e.transpose(0, 2, 1)).max() <= 1e-10 * np.abs(K_e).max(), term.name
 
 
 def test_volume_of_a_cylinder_and_the_cap_and_hoop_forces(two_rows, cfgc):

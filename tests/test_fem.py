@@ -3,11 +3,12 @@
 import types
 
 import numpy as np
+import scipy.sparse as sp
 import pytest
 import skfem
 from scipy.optimize import fsolve
 
-from kirigami import cell
+from kirigami import cell, fem
 from kirigami.materials import GentMembrane, InterfaceLaw, NeoHookePlaneStress
 
 RNG = np.random.default_rng(1)
@@ -109,3 +110,30 @@ def test_uncut_cell_inflates_homogeneously_to_the_closed_form(cfg, model):
     assert abs(rec["gamma"]) < 1e-12
     # the load path is kept and ends at Pbar
     assert rec["path"][-1]["Pbar_N_per_mm"] == pytest.approx(cfg["load"]["Pbar_N_per_mm"])
+
+
+def test_sparsity_pattern_scatters_like_a_dense_sum():
+    """Upper-triangle positions from the counting sort against a dense loop over elements (fixed slot = n)."""
+    rng = np.random.default_rng(0)
+    n = 50
+    idx = []
+    for n_el, n_p in ((40, 6), (30, 4)):  # distinct unknowns per element, some of them the fixed slot n
+        rows = [rng.choice(n + 1, size=n_p, replace=False) for _ in range(n_el)]
+        idx.append(np.array(rows))
+    indptr, indices, positions, weights = fem.sparsity_pattern(idx, n)
+    assert weights == [None, None]
+    data, dense = np.zeros(indices.size + 1), np.zeros((n, n))
+    for I, pos in zip(idx, positions):
+        A = rng.standard_normal((I.shape[0], I.shape[1], I.shape[1]))
+        K_e = A + A.transpose(0, 2, 1)
+        lp, ls = fem.upper_pairs(I.shape[1])
+        data += np.bincount(pos, weights=K_e[:, lp, ls].ravel(), minlength=indices.size + 1)
+        for e in range(I.shape[0]):
+            free = I[e] < n
+            dense[np.ix_(I[e][free], I[e][free])] += K_e[e][np.ix_(free, free)]
+    K = fem.SymmetricMatrix(sp.csr_matrix((data[:-1], indices, indptr), shape=(n, n)))
+    assert K.upper.has_sorted_indices
+    assert np.abs(K.full().toarray() - dense).max() <= 1e-12 * np.abs(dense).max()
+    v = rng.standard_normal(n)
+    assert np.allclose(K @ v, dense @ v)
+    assert (np.triu(dense) != 0).sum() == indices.size  # no stored zero: the pattern is the union, nothing more

@@ -285,7 +285,7 @@ class ColumnProblem:
         self.z0 = np.zeros(self.n)
         self.z0[self.perm[off_l: off_l + M]] = 1.0
         self._load.value = 1.0
-        g = self.assembler.assemble(self.z0)[1]
+        g = self.assembler.gradient(self.z0, key=1.0)[1]
         self.force_scale = float(np.linalg.norm(g)) or 1.0
 
     # -- terms -------------------------------------------------------------------------------
@@ -382,9 +382,17 @@ class ColumnProblem:
         self._load.value = load
         return self.assembler.energy(z)
 
+    def gradient(self, z: np.ndarray, load: float):
+        self._load.value = load
+        return self.assembler.gradient(z, key=load)
+
+    def tangent(self, z: np.ndarray, load: float):
+        self._load.value = load
+        return self.assembler.tangent(z, key=load)
+
     def assemble(self, z: np.ndarray, load: float):
         self._load.value = load
-        return self.assembler.assemble(z)
+        return self.assembler.assemble(z, key=load)
 
     def volume_potential(self, z: np.ndarray, load: float = 1.0):
         """``(Pi_ext, dPi_ext/dz, d2Pi_ext/dz2)`` of the volume term alone (for the checks)."""

@@ -98,13 +98,16 @@ class Term:
     unknown, for a fixed zero); ``G`` (n_p, c, n_el, n_qp); ``dx`` (n_el, n_qp);
     ``density(eps) -> (f, f', f'')`` on ``eps`` of shape (c, n_el, n_qp).
     Stored element-major, ``idx[e, p]`` and ``G[e, q, p, c]``, so the element
-    matrices come out contiguous.
+    matrices come out contiguous.  A density with ``constant_hessian = True``
+    (a quadratic energy, e.g. the linear interface) has a constant tangent,
+    which :class:`Assembler` builds once.
     """
 
     def __init__(self, idx: np.ndarray, G: np.ndarray, dx: np.ndarray, density: Callable, name: str = ""):
         self.idx = np.ascontiguousarray(idx.T)
         self.G = np.ascontiguousarray(np.moveaxis(G, (2, 3), (0, 1)))
         self.dx, self.density, self.name = dx, density, name
+        self.constant_hessian = bool(getattr(density, "constant_hessian", False))
 
     def strain(self, z_ext: np.ndarray) -> np.ndarray:
         """``eps`` (c, n_el, n_qp) at the quadrature points."""
@@ -114,49 +117,175 @@ class Term:
         f = self.density(self.strain(z_ext), order=0)
         return float(np.sum(f * self.dx))
 
+    def gradient(self, z_ext: np.ndarray):
+        """``(Pi, r_e (n_el, n_p), f'' dA)``: the energy, element residuals and what the tangent needs."""
+        with np.errstate(invalid="ignore", divide="ignore"):  # inadmissible states: Pi = inf, rejected by the caller
+            f, df, ddf = self.density(self.strain(z_ext), order=2)
+        r = np.einsum("eqpc,ceq->ep", self.G, df * self.dx, optimize=True)
+        return float(np.sum(f * self.dx)), r, ddf * self.dx
+
+    def element_tangents(self, ddf_dx: np.ndarray) -> np.ndarray:
+        """``K_e[e, p, s] = sum_q G[e,q,p,:] . (f'' dA)[:, :, e, q] . G[e,q,s,:]``."""
+        return np.einsum("eqpc,cdeq,eqsd->eps", self.G, ddf_dx, self.G, optimize=True)
+
     def assemble(self, z_ext: np.ndarray):
         """``(Pi, r_e (n_el, n_p), K_e (n_el, n_p, n_p))``."""
-        f, df, ddf = self.density(self.strain(z_ext), order=2)
-        r = np.einsum("eqpc,ceq->ep", self.G, df * self.dx, optimize=True)
-        K = np.einsum("eqpc,cdeq,eqsd->eps", self.G, ddf * self.dx, self.G, optimize=True)
-        return float(np.sum(f * self.dx)), r, K
+        Pi, r, ddf_dx = self.gradient(z_ext)
+        return Pi, r, self.element_tangents(ddf_dx)
 
 
 class Assembler:
-    """Sums terms into a residual and a CSR tangent of ``n`` unknowns, pattern built once."""
+    """Sums terms into a residual and a CSR tangent of ``n`` unknowns, pattern built once.
+
+    ``gradient(z)`` gives ``(Pi, r)`` and keeps each term's ``f'' dA`` so that
+    ``tangent(z)`` at the same ``z`` (Newton's next step after an accepted line
+    search) does not evaluate the materials again; ``key`` tells states apart
+    whose terms depend on more than ``z`` (the column's load).  Terms with a
+    constant Hessian are scattered once; terms with no free unknown add their
+    energy only.
+    """
 
     def __init__(self, terms: list[Term], n: int):
         self.terms, self.n = terms, n
-        lins = []
-        for t in terms:
-            E, P = t.idx.shape
-            r = np.broadcast_to(t.idx[:, :, None], (E, P, P))
-            c = np.broadcast_to(t.idx[:, None, :], (E, P, P))
-            lins.append(np.where((r < n) & (c < n), r * n + c, -1))
-        uniq = np.unique(np.concatenate([x.ravel() for x in lins]))
-        uniq = uniq[uniq >= 0]
-        self._nnz = uniq.size
-        # position of every element-matrix entry in the CSR data; fixed entries go to a trash slot
-        self._pos = [np.where(x >= 0, np.searchsorted(uniq, x), self._nnz).ravel() for x in lins]
-        ur, uc = np.divmod(uniq, n)
-        self._indptr = np.searchsorted(ur, np.arange(n + 1))
-        self._indices = uc
+        self._indptr, self._indices, self._pos, self._weights = sparsity_pattern([t.idx for t in terms], n)
+        self._nnz = self._indices.size
+        self._pairs = [upper_pairs(t.idx.shape[1]) for t in terms]
+        self._free = [bool(np.any(t.idx < n)) for t in terms]
+        self._constant_data = None  # CSR data of the constant-Hessian terms
+        self._cache = None  # (key, z, [f'' dA of each term])
 
     def energy(self, z: np.ndarray) -> float:
         ze = np.append(z, 0.0)
         return sum(t.energy(ze) for t in self.terms)
 
-    def assemble(self, z: np.ndarray):
-        """``(Pi, r, K)`` of the sum of the terms at ``z``."""
+    def gradient(self, z: np.ndarray, key=None):
+        """``(Pi, r)`` of the sum of the terms at ``z``."""
         ze = np.append(z, 0.0)
-        Pi, r, data = 0.0, np.zeros(self.n + 1), np.zeros(self._nnz + 1)
-        for t, pos in zip(self.terms, self._pos):
-            e, re, Ke = t.assemble(ze)
+        Pi, r, ddfs = 0.0, np.zeros(self.n + 1), []
+        for t, free in zip(self.terms, self._free):
+            if not free:
+                Pi += t.energy(ze)
+                ddfs.append(None)
+                continue
+            e, re, ddf = t.gradient(ze)
             Pi += e
             r += np.bincount(t.idx.ravel(), weights=re.ravel(), minlength=self.n + 1)
-            data += np.bincount(pos, weights=Ke.ravel(), minlength=self._nnz + 1)
-        K = sp.csr_matrix((data[: self._nnz], self._indices, self._indptr), shape=(self.n, self.n))
-        return Pi, r[: self.n], K
+            ddfs.append(None if t.constant_hessian else ddf)
+        self._cache = (key, z.copy(), ddfs)
+        return Pi, r[: self.n]
+
+    def tangent(self, z: np.ndarray, key=None) -> "SymmetricMatrix":
+        """The tangent ``K = d r / d z`` at ``z`` (its upper triangle)."""
+        if self._cache is None or self._cache[0] != key or not np.array_equal(self._cache[1], z):
+            self.gradient(z, key)
+        if self._constant_data is None:
+            self._constant_data = np.zeros(self._nnz + 1)
+            zero = np.zeros(self.n + 1)
+            for k, (t, free) in enumerate(zip(self.terms, self._free)):
+                if free and t.constant_hessian:
+                    self._constant_data += self._scatter(k, t.element_tangents(t.gradient(zero)[2]))
+        data = self._constant_data.copy()
+        for k, (t, ddf) in enumerate(zip(self.terms, self._cache[2])):
+            if ddf is not None:
+                data += self._scatter(k, t.element_tangents(ddf))
+        upper = sp.csr_matrix((data[: self._nnz], self._indices, self._indptr), shape=(self.n, self.n))
+        return SymmetricMatrix(upper)
+
+    def _scatter(self, k: int, K_e: np.ndarray) -> np.ndarray:
+        """The upper triangle of ``sum_e K_e`` of term ``k`` as CSR data plus the trash slot."""
+        lp, ls = self._pairs[k]
+        K_pairs = K_e[:, lp, ls] if self._weights[k] is None else K_e[:, lp, ls] * self._weights[k]
+        return np.bincount(self._pos[k], weights=K_pairs.ravel(), minlength=self._nnz + 1)
+
+    def assemble(self, z: np.ndarray, key=None):
+        """``(Pi, r, K)`` of the sum of the terms at ``z``."""
+        Pi, r = self.gradient(z, key)
+        return Pi, r, self.tangent(z, key)
+
+
+class SymmetricMatrix:
+    """A symmetric sparse matrix kept as its upper triangle ``U`` (CSR): ``K = U + U^T - diag U``.
+
+    What PARDISO's symmetric mode reads as is; ``K @ v`` and :meth:`full` for
+    everything else.
+    """
+
+    def __init__(self, upper: sp.csr_matrix):
+        self.upper = upper
+
+    @property
+    def shape(self):
+        return self.upper.shape
+
+    @property
+    def data(self) -> np.ndarray:
+        return self.upper.data
+
+    def position(self, rows: np.ndarray, cols: np.ndarray) -> np.ndarray:
+        """Positions in :attr:`data` of the entries ``(rows, cols)``, taken to the upper triangle."""
+        a, b = np.minimum(rows, cols), np.maximum(rows, cols)
+        U = self.upper
+        return np.array([U.indptr[i] + np.searchsorted(U.indices[U.indptr[i]: U.indptr[i + 1]], j) for i, j in zip(a, b)],
+                        dtype=np.int64)
+
+    def __matmul__(self, v: np.ndarray) -> np.ndarray:
+        U = self.upper
+        return U @ v + U.T @ v - U.diagonal() * v
+
+    def full(self) -> sp.csr_matrix:
+        """``K`` itself, both triangles (CSR)."""
+        U = self.upper
+        return (U + sp.triu(U, k=1).T).tocsr()
+
+
+def upper_pairs(n_p: int) -> tuple[np.ndarray, np.ndarray]:
+    """Local index pairs ``(p, s)``, ``p <= s``, of an element matrix: what a symmetric one stores."""
+    return np.triu_indices(n_p)
+
+
+def sparsity_pattern(element_unknowns: list[np.ndarray], n: int):
+    """CSR pattern of the upper triangle of ``sum_e K_e`` and the position of every stored entry.
+
+    ``element_unknowns``: one ``idx (n_el, n_p)`` per term, entries ``>= n``
+    fixed.  Element matrices are symmetric, so only their pairs ``p <= s``
+    (:func:`upper_pairs`) are scattered, to the global entry
+    ``(min, max)`` of their unknowns.  Returns ``(indptr, indices, positions)``,
+    ``positions[k]`` of shape ``(n_el * n_pairs,)`` in the order of
+    ``K_e[:, p, s].ravel()``, entries with a fixed unknown pointing at the trash
+    slot ``nnz``, and ``weights``: per term ``None``, or (n_el, n_pairs) with 2
+    where a pair ``p < s`` holds one unknown twice (the column's shared
+    ``lam_k``), whose diagonal entry gets ``K_e[p, s] + K_e[s, p]``.  One counting sort: scipy's COO -> CSR bucketing carries each
+    entry's number, a per-row sort brings equal ``(row, column)`` pairs
+    together, and each run of equals is one nonzero.
+    """
+    from scipy.sparse import _sparsetools  # the counting sort behind coo -> csr, without its summing
+
+    rows, cols, weights = [], [], []
+    for idx in element_unknowns:
+        u = np.minimum(idx, n).astype(np.int32)
+        lp, ls = upper_pairs(idx.shape[1])
+        a, b = u[:, lp], u[:, ls]
+        twice = (a == b) & (lp != ls)[None, :] & (a < n)
+        weights.append(np.where(twice, 2.0, 1.0) if twice.any() else None)
+        rows.append(np.minimum(a, b).ravel())
+        cols.append(np.maximum(a, b).ravel())
+    r, c = np.concatenate(rows), np.concatenate(cols)
+    m, N = r.size, n + 1  # row/column n collects every entry with a fixed unknown
+    indptr, indices, entry = np.empty(N + 1, np.int32), np.empty(m, np.int32), np.empty(m, np.int32)
+    _sparsetools.coo_tocsr(N, N, m, r, c, np.arange(m, dtype=np.int32), indptr, indices, entry)
+    del r, c
+    _sparsetools.csr_sort_indices(N, indptr, indices, entry)
+    new = np.ones(m, dtype=bool)
+    new[1:] = indices[1:] != indices[:-1]
+    new[indptr[:-1][np.diff(indptr) > 0]] = True  # a row's first entry
+    first = np.flatnonzero(new)  # where each nonzero's run starts
+    live = indices[first] < n
+    nnz = int(live.sum())
+    number = np.where(live, np.cumsum(live) - 1, nnz)  # nonzero -> CSR position, or trash
+    pos = np.empty(m, dtype=np.int64)
+    pos[entry] = number[np.cumsum(new) - 1]
+    pattern_indptr = np.searchsorted(np.flatnonzero(live), np.searchsorted(first, indptr[:n + 1])).astype(np.int32)
+    return pattern_indptr, indices[first[live]], np.split(pos, np.cumsum([x.size for x in rows])[:-1]), weights
 
 
 def hyperelastic_density(material) -> Callable:
@@ -186,6 +315,7 @@ def interface_density(law) -> Callable:
         ddf = 2.0 * dpsi * np.eye(2).reshape(2, 2, *([1] * s.ndim)) + 4.0 * ddpsi * np.einsum("c...,d...->cd...", eps, eps)
         return psi, df, ddf
 
+    density.constant_hessian = law.law == "linear"
     return density
 
 

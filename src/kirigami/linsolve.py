@@ -37,44 +37,110 @@ def resolve(method: str) -> str:
     return method
 
 
+_LIBRARY = None  # MKL's pardiso, found once per process (pypardiso's search costs about 0.3 s)
+
+
+def _mkl_pardiso():
+    global _LIBRARY
+    if _LIBRARY is None:
+        _LIBRARY = pypardiso.PyPardisoSolver()._mkl_pardiso
+    return _LIBRARY
+
+
+class Pardiso:
+    """MKL PARDISO on one sparsity pattern: real symmetric indefinite (``mtype = -2``), upper triangle.
+
+    ``iparm`` as set here: METIS nested dissection, OpenMP-parallel (``iparm[2] = 3``), pivot
+    perturbation ``1e-8`` (``iparm[10] = 8``), Bunch-Kaufman pivoting
+    (``iparm[21] = 1``), and no iterative refinement unless pivots were perturbed
+    (``iparm[8] = 0``): Newton checks its own residual, and the default two
+    refinement steps cost three times the triangular solves.  ``analyse`` once
+    per pattern (phase 11), then ``factor`` (22) and ``solve`` (33).
+    """
+
+    MTYPE = -2
+
+    def __init__(self, indptr: np.ndarray, indices: np.ndarray):
+        self.n = indptr.size - 1
+        self.ia = (indptr + 1).astype(np.int32)  # one-based
+        self.ja = (indices + 1).astype(np.int32)
+        self.pt = np.zeros(64, dtype=np.int64)
+        self.iparm = np.zeros(64, dtype=np.int32)
+        self.iparm[[0, 1, 7, 9, 20]] = [1, 3, 0, 8, 1]
+        self._data = None
+
+    def _call(self, phase: int, data: np.ndarray, b: np.ndarray | None = None) -> np.ndarray:
+        import ctypes
+
+        b = np.zeros(self.n) if b is None else np.ascontiguousarray(b, dtype=float)
+        x = np.zeros_like(b)
+        error = ctypes.c_int32(0)
+        i32 = ctypes.POINTER(ctypes.c_int32)
+        f64 = ctypes.POINTER(ctypes.c_double)
+        one = ctypes.byref(ctypes.c_int32(1))
+        _mkl_pardiso()(self.pt.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)), one, one,
+                       ctypes.byref(ctypes.c_int32(self.MTYPE)), ctypes.byref(ctypes.c_int32(phase)),
+                       ctypes.byref(ctypes.c_int32(self.n)), data.ctypes.data_as(f64), self.ia.ctypes.data_as(i32),
+                       self.ja.ctypes.data_as(i32), np.zeros(0, dtype=np.int32).ctypes.data_as(i32), one,
+                       self.iparm.ctypes.data_as(i32), ctypes.byref(ctypes.c_int32(0)), b.ctypes.data_as(f64),
+                       x.ctypes.data_as(f64), ctypes.byref(error))
+        if error.value != 0:
+            raise RuntimeError(f"PARDISO phase {phase} failed with error {error.value}")
+        return x
+
+    def analyse(self, data: np.ndarray) -> None:
+        self._call(11, data)
+
+    def factor(self, data: np.ndarray) -> None:
+        self._data = np.ascontiguousarray(data, dtype=float)
+        self._call(22, self._data)
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        return self._call(33, self._data, b)
+
+    def release(self) -> None:
+        """Free PARDISO's internal memory (phase -1)."""
+        if self.pt.any():
+            self._call(-1, np.zeros(max(self.ja.size, 1)))
+            self.pt[:] = 0
+
+    def __del__(self):  # pragma: no cover - interpreter shutdown order
+        try:
+            self.release()
+        except Exception:
+            pass
+
+
 class DirectSolver:
     """``x = K^-1 b`` for a sequence of symmetric tangents sharing one sparsity pattern."""
 
     def __init__(self, method: str = "auto"):
         self.method = resolve(method)
         self._pattern = None  # (indptr, indices) of the last K
-        self._upper = None  # (mask into K.data, indptr, indices) of its upper triangle
-        self._pardiso = None
+        self._pardiso: Pardiso | None = None
 
-    def __call__(self, K: sp.csr_matrix, b: np.ndarray) -> np.ndarray:
+    def __call__(self, K, b: np.ndarray) -> np.ndarray:
+        """``K``: a :class:`kirigami.fem.SymmetricMatrix` (upper triangle) or a full scipy matrix."""
         if self.method == "superlu":
-            return spla.splu(K.tocsc(), permc_spec="MMD_AT_PLUS_A").solve(b)
-        return self._solve_pardiso(K, b)
+            full = K.full() if hasattr(K, "upper") else K
+            return spla.splu(full.tocsc(), permc_spec="MMD_AT_PLUS_A").solve(b)
+        U = K.upper if hasattr(K, "upper") else sp.triu(K, format="csr")
+        return self._solve_pardiso(U, b)
 
-    def _same_pattern(self, K) -> bool:
+    def _same_pattern(self, U) -> bool:
         if self._pattern is None:
             return False
         indptr, indices = self._pattern
-        return indptr is K.indptr or (np.array_equal(indptr, K.indptr) and np.array_equal(indices, K.indices))
+        return indptr is U.indptr or (np.array_equal(indptr, U.indptr) and np.array_equal(indices, U.indices))
 
-    def _solve_pardiso(self, K: sp.csr_matrix, b: np.ndarray) -> np.ndarray:
-        if not self._same_pattern(K):
-            K.sort_indices()
-            rows = np.repeat(np.arange(K.shape[0]), np.diff(K.indptr))
-            mask = K.indices >= rows
-            indptr = np.concatenate([[0], np.cumsum(np.bincount(rows[mask], minlength=K.shape[0]))])
-            self._upper = (mask, indptr, K.indices[mask])
-            self._pattern = (K.indptr, K.indices)
-            self._pardiso = pypardiso.PyPardisoSolver(mtype=-2)
-            self._analysed = False
-        mask, indptr, indices = self._upper
-        A = sp.csr_matrix((K.data[mask], indices, indptr), shape=K.shape)
-        ps = self._pardiso
-        ps._check_A(A)
-        rhs = ps._check_b(A, b)
-        if not self._analysed:
-            ps.set_phase(11)
-            ps._call_pardiso(A, rhs)
-            self._analysed = True
-        ps.set_phase(23)
-        return ps._call_pardiso(A, rhs)
+    def _solve_pardiso(self, U: sp.csr_matrix, b: np.ndarray) -> np.ndarray:
+        """``U``: the upper triangle, sorted indices, one pattern for the whole sequence."""
+        if not self._same_pattern(U):
+            U.sort_indices()
+            if self._pardiso is not None:
+                self._pardiso.release()
+            self._pattern = (U.indptr, U.indices)
+            self._pardiso = Pardiso(U.indptr, U.indices)
+            self._pardiso.analyse(U.data)
+        self._pardiso.factor(U.data)
+        return self._pardiso.solve(b)

@@ -59,45 +59,67 @@ class PathResult:
     timing: dict = field(default_factory=lambda: {"assemble_s": 0.0, "solve_s": 0.0, "line_search_s": 0.0})
 
 
+def _split(problem):
+    """``(gradient, tangent)`` of a problem: its own, or both taken from ``assemble``."""
+    if hasattr(problem, "tangent"):
+        return problem.gradient, problem.tangent
+    return (lambda z, load: problem.assemble(z, load)[:2]), (lambda z, load: problem.assemble(z, load)[2])
+
+
 def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict, solver):
-    """Solve one load step from ``z``; returns ``(converged, z, iterations, residual, reason)``."""
+    """Solve one load step from ``z``; returns ``(converged, z, iterations, residual, reason)``.
+
+    Each iteration: the tangent ``K`` at ``z``, ``p = -K^-1 r``, then the line
+    search ``z + alpha p``.  The full step's energy comes with its gradient, so an
+    accepted full step (the usual case) hands the next iteration its residual
+    and costs no separate energy evaluation.
+    """
+    gradient, tangent = _split(problem)
     scale = problem.force_scale
-    rnorm = np.inf
-    for it in range(1, s.max_iter + 1):
-        t0 = time.perf_counter()
-        Pi, r, K = problem.assemble(z, load)
-        t1 = time.perf_counter()
-        timing["assemble_s"] += t1 - t0
+    t0 = time.perf_counter()
+    Pi, r = gradient(z, load)
+    timing["assemble_s"] += time.perf_counter() - t0
+    for it in range(s.max_iter + 1):
         rnorm = float(np.linalg.norm(r))
         if not np.isfinite(Pi) or not np.isfinite(rnorm):
             return False, z, it, rnorm, "non-finite energy or residual"
         if rnorm <= s.rtol * scale:
-            return True, z, it - 1, rnorm, ""
+            return True, z, it, rnorm, ""
+        if it == s.max_iter:
+            break
+        t0 = time.perf_counter()
+        K = tangent(z, load)
+        t1 = time.perf_counter()
+        timing["assemble_s"] += t1 - t0
         try:
             p = solver(K, -r)
         except MemoryError:
             raise
         except Exception as e:  # a singular or broken tangent (SuperLU, PARDISO): a failed step, not a crash
             timing["solve_s"] += time.perf_counter() - t1
-            return False, z, it, rnorm, f"linear solve failed ({type(e).__name__}: {e})"
+            return False, z, it + 1, rnorm, f"linear solve failed ({type(e).__name__}: {e})"
         t2 = time.perf_counter()
         timing["solve_s"] += t2 - t1
-        slope = float(r @ p)
         if not np.all(np.isfinite(p)):
-            return False, z, it, rnorm, "linear solve failed"
+            return False, z, it + 1, rnorm, "linear solve failed"
+        slope = float(r @ p)
         if slope >= 0.0:
-            return False, z, it, rnorm, "tangent not positive definite along the Newton direction"
-        alpha = 1.0
-        while True:
-            Pi_new = problem.energy(z + alpha * p, load)
-            if np.isfinite(Pi_new) and Pi_new <= Pi + 1e-4 * alpha * slope + 1e-12 * abs(Pi):
-                break
+            return False, z, it + 1, rnorm, "tangent not positive definite along the Newton direction"
+        alpha, r_new = 1.0, None
+        Pi_new, r_new = gradient(z + p, load)
+        while not (np.isfinite(Pi_new) and Pi_new <= Pi + 1e-4 * alpha * slope + 1e-12 * abs(Pi)):
             alpha *= 0.5
             if alpha < 1e-8:
                 timing["line_search_s"] += time.perf_counter() - t2
-                return False, z, it, rnorm, "line search found no admissible descent"
-        timing["line_search_s"] += time.perf_counter() - t2
+                return False, z, it + 1, rnorm, "line search found no admissible descent"
+            Pi_new, r_new = problem.energy(z + alpha * p, load), None
         z = z + alpha * p
+        log.info("  load %.4f iteration %d: |r| = %.2e, step %.3g", load, it + 1, rnorm, alpha)
+        if r_new is None:
+            Pi, r = gradient(z, load)
+        else:
+            Pi, r = Pi_new, r_new
+        timing["line_search_s"] += time.perf_counter() - t2
     return False, z, s.max_iter, rnorm, f"no convergence in {s.max_iter} iterations"
 
 

@@ -81,9 +81,21 @@ class SheetProblem:
     """Total potential of a periodic sheet, its gradient and tangent, over the reduced unknowns.
 
     ``external(m, load) -> (Pi_ext, dPi_ext/dm, d2Pi_ext/dm2)`` is the pressure's potential.
+    With ``prescribed`` (values of the macro unknowns) the macro kinematics are
+    given instead of solved for: ``F = Fbar(X) + grad w`` with ``Fbar`` fixed, the
+    unknowns are the fluctuations only and ``external`` is not used (a
+    strain-driven cell, the set-up of the FElupe comparison in ``benchmarks/``).
     """
 
-    def __init__(self, sheet_mesh, materials: Materials, kinematics: Kinematics, external, order: int = 2):
+    def __init__(self, sheet_mesh, materials: Materials, kinematics: Kinematics, external, order: int = 2,
+                 prescribed: np.ndarray | None = None):
+        if prescribed is not None:
+            prescribed = np.asarray(prescribed, dtype=float)
+            if prescribed.shape != (len(kinematics.names),):
+                raise ValueError(f"prescribed: {len(kinematics.names)} macro values {kinematics.names} expected, "
+                                 f"got shape {prescribed.shape}")
+            external = _no_external
+        self.prescribed = prescribed
         self.sm, self.mats, self.kin, self.external = sheet_mesh, materials, kinematics, external
         mesh = sheet_mesh.mesh
         plastic_el = np.asarray(mesh.subdomains["plastic"])
@@ -95,7 +107,7 @@ class SheetProblem:
         self.index_p, n_p = fem.periodic_masters(doflocs, np.unique(self.plastic.dofs), sheet_mesh.width, H)
         self.index_e, n_e = fem.periodic_masters(doflocs, np.arange(doflocs.shape[1]), sheet_mesh.width, H)
         n_e = n_e if two_field else 0
-        n_m = len(kinematics.names)
+        n_m = len(kinematics.names) if prescribed is None else 0
         self.n_p, self.n_e, self.n_m = n_p, n_e, n_m
         n_raw = 2 * n_p + 2 * n_e + n_m
         macro_raw = np.arange(2 * n_p + 2 * n_e, n_raw)
@@ -109,21 +121,24 @@ class SheetProblem:
         def with_macro(idx_w, n_el):
             return self.perm[np.vstack([idx_w, np.broadcast_to(macro_raw[:, None], (n_m, n_el))])]
 
-        terms = []
-        ne_p = self.plastic.dofs.shape[1]
-        terms.append(fem.Term(
-            with_macro(fem.vector_index(self.index_p, self.plastic.dofs, 0), ne_p),
-            fem.gradient_operator(self.plastic, kinematics.E(self.plastic.X)),
-            self.plastic.dx, fem.hyperelastic_density(materials.plastic), "plastic"))
+        def field_term(region, idx_w, material, name):
+            """``F = sum_k m_k E_k + grad w`` (macro unknowns) or ``Fbar + grad w`` (prescribed)."""
+            E = kinematics.E(region.X)
+            density = fem.hyperelastic_density(material)
+            if prescribed is None:
+                return fem.Term(with_macro(idx_w, idx_w.shape[1]), fem.gradient_operator(region, E), region.dx,
+                                density, name)
+            Fbar = np.einsum("k,kab...->ab...", prescribed, E).reshape(4, *region.dx.shape)
+            return fem.OffsetTerm(self.perm[idx_w], fem.gradient_operator(region, E[:0]), region.dx, Fbar, density, name)
+
+        terms = [field_term(self.plastic, fem.vector_index(self.index_p, self.plastic.dofs, 0), materials.plastic,
+                            "plastic")]
         ne_c = self.coat.dofs.shape[1]
         if two_field:
             idx_e = fem.vector_index(self.index_e, self.coat.dofs, 2 * n_p)
         else:
             idx_e = np.full((2 * self.coat.dofs.shape[0], ne_c), n_raw)
-        terms.append(fem.Term(
-            with_macro(idx_e, ne_c),
-            fem.gradient_operator(self.coat, kinematics.E(self.coat.X)),
-            self.coat.dx, fem.hyperelastic_density(materials.elastomer), "elastomer"))
+        terms.append(field_term(self.coat, idx_e, materials.elastomer, "elastomer"))
         if two_field:
             iface = fem.Region(mesh, order, elements=plastic_el, intorder=2 * order)
             idx = np.vstack([fem.vector_index(self.index_p, iface.dofs, 0), fem.vector_index(self.index_e, iface.dofs, 2 * n_p)])
@@ -132,34 +147,44 @@ class SheetProblem:
         self.terms = terms
         self.assembler = fem.Assembler(terms, self.n)
         self.z0 = np.zeros(self.n)
-        self.z0[self.macro] = kinematics.initial
-        _, g, _ = external(kinematics.initial, 1.0)
+        if prescribed is None:
+            self.z0[self.macro] = kinematics.initial
+            _, g, _ = external(kinematics.initial, 1.0)
+        else:  # the out-of-balance force of the affine state
+            g = self.assembler.gradient(self.z0)[1]
         self.force_scale = float(np.linalg.norm(g)) or 1.0
         self._macro_pos = None
 
     # -- potential ---------------------------------------------------------------------------
     def m(self, z: np.ndarray) -> np.ndarray:
-        return z[self.macro]
+        return z[self.macro] if self.prescribed is None else self.prescribed
 
     def energy(self, z: np.ndarray, load: float) -> float:
         return self.assembler.energy(z) + self.external(self.m(z), load)[0]
 
-    def assemble(self, z: np.ndarray, load: float):
-        Pi, r, K = self.assembler.assemble(z)
-        e, g, h = self.external(self.m(z), load)
+    def gradient(self, z: np.ndarray, load: float):
+        """``(Pi, r)``: the total potential and its gradient."""
+        Pi, r = self.assembler.gradient(z)
+        if self.prescribed is not None:
+            return Pi, r
+        e, g, _ = self.external(self.m(z), load)
         r[self.macro] += g
-        K.data[self._positions(K)] += h.ravel()
-        return Pi + e, r, K
+        return Pi + e, r
 
-    def _positions(self, K) -> np.ndarray:
-        """Positions of the macro-macro block in the (fixed) CSR pattern."""
-        if self._macro_pos is None:
-            pos = []
-            for a in self.macro:
-                cols = K.indices[K.indptr[a]: K.indptr[a + 1]]
-                pos.append(K.indptr[a] + np.searchsorted(cols, self.macro))
-            self._macro_pos = np.concatenate(pos)
-        return self._macro_pos
+    def tangent(self, z: np.ndarray, load: float):
+        """``K = d r / d z`` (:class:`fem.SymmetricMatrix` on the fixed pattern)."""
+        K = self.assembler.tangent(z)
+        if self.prescribed is None:
+            if self._macro_pos is None:  # the macro-macro block, each pair once in the upper triangle
+                a, b = np.triu_indices(self.n_m)
+                self._macro_pairs = (a, b)
+                self._macro_pos = K.position(self.macro[a], self.macro[b])
+            a, b = self._macro_pairs
+            K.data[self._macro_pos] += self.external(self.m(z), load)[2][a, b]
+        return K
+
+    def assemble(self, z: np.ndarray, load: float):
+        return (*self.gradient(z, load), self.tangent(z, load))
 
     # -- fields ------------------------------------------------------------------------------
     def _nodal_w(self, z: np.ndarray, index: np.ndarray, offset: int):
@@ -181,6 +206,11 @@ class SheetProblem:
     def write_vtu(self, z: np.ndarray, path) -> None:
         """Reference mesh with both displacement fields and the region of each triangle."""
         write_sheet_vtu(self.sm.mesh, self.nodal_fields(z), path)
+
+
+def _no_external(m: np.ndarray, load: float):
+    """No load: a strain-driven problem's external potential."""
+    return 0.0, np.zeros_like(m), np.zeros((m.size, m.size))
 
 
 def write_sheet_vtu(mesh, vertex_fields: dict[str, np.ndarray], path) -> None:
