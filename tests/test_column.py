@@ -120,3 +120,14 @@ def test_two_different_rows_converge_and_keep_their_own_strains_away_from_the_ju
     assert ez[0] > ez[1] > ez[2] > ez[3]
     assert ep[0] > ep[1] > ep[2] > ep[3]
     assert abs(ez[1] - c_soft["eps_z"]) > abs(ez[0] - c_soft["eps_z"])
+
+
+def test_summary_carries_the_column_check_distances():
+    design = {"name": "jar", "objective_mm": 0.1}
+    check = {"column_check_max_mm": 3.3, "column_check_rms_mm": 2.5, "converged": True, "path": [{"x": 1}]}
+    out = column.summary_with_check(design, check)
+    assert out["column_check_max_mm"] == 3.3 and out["column_check_rms_mm"] == 2.5
+    assert out["objective_mm"] == 0.1 and out["column_check"]["converged"] is True
+    assert "path" not in out["column_check"]
+    plain = column.summary_with_check(design, None)
+    assert plain["column_check"] is None and "column_check_max_mm" not in plain

@@ -765,3 +765,20 @@ def check_design(cfg: dict, name: str, design_csv, n_phi: int, out_dir, settings
     log.info("column check %s: max %.3g mm, rms %.3g mm", name, summary["column_check_max_mm"],
              summary["column_check_rms_mm"])
     return summary
+
+
+def summary_with_check(design_summary: dict, check: dict | None) -> dict:
+    """A design's ``summary.json``: its own summary, plus the column check's distances when it has one.
+
+    ``column_check_max_mm`` / ``column_check_rms_mm``: max and rms over the rows of
+    ``|(r, z)_FE - (r, z)_superposition|``; ``column_check`` the rest of the
+    check's scalars (``None`` for a design that is not column-checked).
+    """
+    out = dict(design_summary)
+    if check is None:
+        out["column_check"] = None
+        return out
+    out["column_check_max_mm"] = check["column_check_max_mm"]
+    out["column_check_rms_mm"] = check["column_check_rms_mm"]
+    out["column_check"] = {k: v for k, v in check.items() if not isinstance(v, (list, dict))}
+    return out

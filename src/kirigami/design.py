@@ -656,9 +656,10 @@ def reach_warnings(kind: str, target: Target, rows: int, n_phi: int, cfg: dict, 
 
 def run_design(name: str, target_path: str | Path, kind: str, n_rows: int, n_phi: int, cfg: dict,
                design_dir: str | Path, figure_stem: str | Path, cell_table: str | Path | None = None,
-               ring_table: str | Path | None = None) -> Design:
+               ring_table: str | Path | None = None, summary_name: str = "summary.json") -> Design:
     """Design ``name`` and write ``design.csv``, ``summary.json``, ``cut_pattern.svg``, ``shape.vtp``
-    into ``design_dir`` and the figure ``figure_stem.png/.pdf``.  The workflow and the CLI both call this.
+    into ``design_dir`` and the figure ``figure_stem.png/.pdf``.  The workflow and the CLI both call this
+    (the workflow names the summary ``design_summary.json``: its ``summary.json`` adds the column check).
     """
     from . import pattern, shape
     from .figures import design as fig
@@ -690,7 +691,7 @@ def run_design(name: str, target_path: str | Path, kind: str, n_rows: int, n_phi
     shape.save(mesh, design_dir / "shape.vtp")
     summ = summary(design, cfg, target, tables)
     summ["cut_pattern"] = {"slits": n_slits, "width_mm": sheet.width, "height_mm": sheet.height}
-    write_json(design_dir / "summary.json", summ)
+    write_json(design_dir / summary_name, summ)
     fig.plot_design(design, target, figure_stem)
     log.info("design %s: kept %s, objective %.6g mm; written to %s", name, design.best,
              design.runs[design.best].objective, design_dir)

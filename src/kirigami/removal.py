@@ -596,7 +596,7 @@ def _settings(cfg: dict) -> dict:
             **cfg["removal"].get("optimisers", {})}
 
 
-def run_calabash(cfg: dict, target_path, cell_table, design_dir, figure_stem) -> dict:
+def run_calabash(cfg: dict, target_path, cell_table, design_dir, figure_stem, summary_name: str = "summary.json") -> dict:
     """The calabash: Eq. 1 (``removal.calabash.rows`` x ``n_phi``), then strips where the radius requires it."""
     from .figures import removal as fig
 
@@ -621,7 +621,7 @@ def run_calabash(cfg: dict, target_path, cell_table, design_dir, figure_stem) ->
             "improved": {**_runs_record(improved), "shape_mismatch_mm": improved.problem.shape_mismatch(improved.u),
                          "terms": improved.problem.terms(improved.u)},
             "cut_pattern": cut, "tables": _tables(cell_table)}
-    write_json(Path(design_dir) / "summary.json", summ)
+    write_json(Path(design_dir) / summary_name, summ)
     fig.plot_calabash(first, improved, target, figure_stem)
     log.info("calabash: shape mismatch %.3f mm without removal, %.3f mm with strips in rows %s",
              summ["first"]["shape_mismatch_mm"], summ["improved"]["shape_mismatch_mm"], summ["strip_rows"])
@@ -671,7 +671,8 @@ def squash_frame(bulb_pred, neck_pred, shape: SquashShape, stiff, cells_removed,
     return pd.concat([b, n], ignore_index=True)
 
 
-def run_squash(cfg: dict, target_path, cell_table, ring_table, design_dir, figure_stem) -> dict:
+def run_squash(cfg: dict, target_path, cell_table, ring_table, design_dir, figure_stem,
+               summary_name: str = "summary.json") -> dict:
     """The squash: first design (Eq. 1 bulb + Eq. 4 neck), improved (strips + removed cells), joint, S16."""
     from . import pattern
     from . import shape as kshape
@@ -756,7 +757,7 @@ def run_squash(cfg: dict, target_path, cell_table, ring_table, design_dir, figur
                   "terms": joint_prob.terms(joint.u), "two_step_terms": joint_prob.terms(two_step_u)},
         "cut_pattern": {"slits": n_slits, "removed_regions": len(rects), "width_mm": sheet.width, "height_mm": sheet.height},
         "tables": _tables(cell_table, ring_table)}
-    write_json(design_dir / "summary.json", summ)
+    write_json(design_dir / summary_name, summ)
     fig.plot_squash(target, {"first": before, "improved": after, "joint": joint_shape}, mm, R, figure_stem,
                     {"per-row $w_e$": bulb, f"constant $w_e$ = {const:g} mm": bulb_c})
     log.info("squash: silhouette mismatch first %.3f mm, strips only %.3f, strips + cells %.3f, joint %.3f, "

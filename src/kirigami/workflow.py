@@ -138,7 +138,18 @@ def design(input, output, params, wildcards, log):
     with log_to(log[0]):
         kdesign.run_design(wildcards.name, input.target, spec["kind"], spec["rows"], spec["n_phi"], params.cfg,
                            Path(output.design).parent, output.png[: -len(".png")], input.cell_table,
-                           input.get("ring_table"))
+                           input.get("ring_table"), summary_name=Path(output.summary).name)
+
+
+def design_summary(input, output, params, wildcards, log):
+    import json
+
+    from . import column
+    from .logs import write_json
+
+    with log_to(log[0]):
+        check = json.loads(open(input.column[0]).read()) if input.column else None
+        write_json(output[0], column.summary_with_check(json.loads(open(input.summary).read()), check))
 
 
 def jar_resolution(input, output, params, wildcards, log):
@@ -254,7 +265,7 @@ def squash(input, output, params, wildcards, log):
 
     with log_to(log[0]):
         removal.run_squash(params.cfg, input.target, input.cell_table, input.ring_table, Path(output.design).parent,
-                           output.png[: -len(".png")])
+                           output.png[: -len(".png")], summary_name=Path(output.summary).name)
 
 
 def calabash(input, output, params, wildcards, log):
@@ -264,7 +275,7 @@ def calabash(input, output, params, wildcards, log):
 
     with log_to(log[0]):
         removal.run_calabash(params.cfg, input.target, input.cell_table, Path(output.design).parent,
-                             output.png[: -len(".png")])
+                             output.png[: -len(".png")], summary_name=Path(output.summary).name)
 
 
 def supercell_point(input, output, params, wildcards, log):

@@ -26,6 +26,21 @@ rule column_check:
         kw.column_check(input, output, params, wildcards, log)
 
 
+rule design_summary:
+    """A design's summary.json: the design's own summary and, for a column-checked design, the check's distances."""
+    input:
+        summary=f"{OUT}/designs/{{name}}/design_summary.json",
+        column=lambda wc: [f"{OUT}/designs/{wc.name}/column_check.json"] if wc.name in COLUMN_DESIGNS else [],
+    output:
+        f"{OUT}/designs/{{name}}/summary.json",
+    wildcard_constraints:
+        name="|".join(DESIGNS + ["squash", "calabash"]),
+    log:
+        f"{OUT}/logs/design_summary/{{name}}.log",
+    run:
+        kw.design_summary(input, output, params, wildcards, log)
+
+
 rule superposition_figure:
     input:
         csvs=expand(f"{OUT}/designs/{{name}}/column_check.csv", name=COLUMN_DESIGNS),

@@ -5,7 +5,7 @@ rule design:
         unpack(design_inputs),
     output:
         design=f"{OUT}/designs/{{name}}/design.csv",
-        summary=f"{OUT}/designs/{{name}}/summary.json",
+        summary=f"{OUT}/designs/{{name}}/design_summary.json",
         pattern=f"{OUT}/designs/{{name}}/cut_pattern.svg",
         shape=f"{OUT}/designs/{{name}}/shape.vtp",
         png=report(f"{OUT}/figures/{{name}}.png", caption="../report/design.rst", category="Inverse design", labels={"design": "{name}"}),

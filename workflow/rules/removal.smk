@@ -14,7 +14,7 @@ rule squash:
         design=f"{OUT}/designs/squash/design.csv",
         first=f"{OUT}/designs/squash/design_first.csv",
         joint=f"{OUT}/designs/squash/design_joint.csv",
-        summary=f"{OUT}/designs/squash/summary.json",
+        summary=f"{OUT}/designs/squash/design_summary.json",
         pattern=f"{OUT}/designs/squash/cut_pattern.svg",
         pattern_first=f"{OUT}/designs/squash/cut_pattern_first.svg",
         shape=f"{OUT}/designs/squash/shape.vtp",
@@ -38,7 +38,7 @@ rule calabash:
     output:
         design=f"{OUT}/designs/calabash/design.csv",
         first=f"{OUT}/designs/calabash/design_first.csv",
-        summary=f"{OUT}/designs/calabash/summary.json",
+        summary=f"{OUT}/designs/calabash/design_summary.json",
         pattern=f"{OUT}/designs/calabash/cut_pattern.svg",
         shape=f"{OUT}/designs/calabash/shape.vtp",
         png=f"{OUT}/figures/calabash.png",
