@@ -162,4 +162,5 @@ column:                     # FE check of the axisymmetric designs (DESIGN.md se
   mesh_factor: 1.0          # the column's mesh sizes = this x the cell's (mesh.size_*_mm)
   top: flat                 # flat: a cap on the top edge, one axial displacement, free to move; free: no condition
   reference_cells: true     # also solve each row as a periodic cell on the column's mesh (superposition without table interpolation)
+  load_steps: 8             # the column follows the load path: its first increments (solver.load_steps is the cells')
   mesh_factors: {squash: 2.0, calabash: 2.0}  # per design, a mesh_factor replacing the one above (e.g. calabash: 2.0: 20 rows x 2 cells)

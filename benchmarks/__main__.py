@@ -1,7 +1,16 @@
-"""Run every benchmark and write results/benchmarks/benchmarks.json."""
+"""Run every benchmark and write results/benchmarks/benchmarks.json (``--full-study`` adds the whole study)."""
 
-from . import cell_solve, ring_solve
+import sys
+
+from . import cell_solve, felupe_compare, ring_solve, scaling, solvers
 
 if __name__ == "__main__":
     cell_solve.main()
+    felupe_compare.main()
+    solvers.main()
+    scaling.main()
     ring_solve.main()
+    if "--full-study" in sys.argv[1:]:
+        from . import full_study
+
+        full_study.main()

@@ -34,8 +34,9 @@ loop here takes full Newton steps.
 
 Timing (wall clock, mesh generation excluded).  Ours: ``SheetProblem(...)``
 (both scikit-fem regions, periodic numberings, the sparsity pattern, the
-affine residual) plus ``solve_path`` to convergence, which also assembles the
-smeared coating's term (constant here, but part of our model).  FElupe's: the
+affine residual) plus ``solve_path`` to convergence, which also evaluates the
+smeared coating's energy (constant here: it has no free unknown, so it is
+neither differentiated nor assembled, but it is part of our model).  FElupe's: the
 scikit-fem P2 numbering of the plastic, the periodic masters and the pin, ``T``,
 FElupe's mesh, region, field and solid body, and the Newton loop to
 convergence.  The setup checks and the post-processing are outside both.

@@ -74,4 +74,5 @@ column:
   mesh_factor: 1.0
   top: flat
   reference_cells: false
+  load_steps: 8
   mesh_factors: {}

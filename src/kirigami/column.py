@@ -87,7 +87,7 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import meshio
@@ -580,7 +580,7 @@ class ColumnResult:
 
 
 def solve_column(cfg: dict, H_over_L, delta1_over_L, n_phi: int, mesh_factor: float = 1.0, removed=(),
-                 sheet_mesh=None, top: str = "flat") -> ColumnResult:
+                 sheet_mesh=None, top: str = "flat", load_steps: int | None = None) -> ColumnResult:
     """Inflate the column of rows ``(H/L, delta1/L)`` (bottom first) to ``Pbar``; rows, path and cost.
 
     ``removed``: rectangles cut out of the plastic (:func:`strip_rectangles`); with any, the column
@@ -595,6 +595,8 @@ def solve_column(cfg: dict, H_over_L, delta1_over_L, n_phi: int, mesh_factor: fl
     log.info("column of %d rows, n_phi = %d: %d unknowns (%d lam_phi), %d triangles", sheet.n_rows, n_phi, problem.n,
              problem.n_lam, sheet_mesh.mesh.t.shape[1])
     settings = NewtonSettings.from_config(cfg["solver"])
+    if load_steps is not None:  # the column follows the load path (docs/model.md section 8)
+        settings = replace(settings, load_steps=int(load_steps))
     path = solve_path(problem, problem.z0, settings, describe=problem.summary)
     record = {
         "n_rows": sheet.n_rows, "n_phi": int(n_phi), "R_mm": problem.R,
@@ -713,7 +715,7 @@ def check_design(cfg: dict, name: str, design_csv, n_phi: int, out_dir, settings
     ``column_profile.vtu`` in ``out_dir``.
 
     ``settings`` is the config's ``column`` section (``mesh_factor``, ``mesh_factors[name]``, ``top``,
-    ``reference_cells``); ``rows`` an optional slice ``[first, stop)`` of the design's rows.
+    ``reference_cells``, ``load_steps``); ``rows`` an optional slice ``[first, stop)`` of the design's rows.
     The headline numbers ``column_check_max_mm`` and ``column_check_rms_mm`` are
     the largest and the root-mean-square distance between each row's point
     ``(r^i, z^i)`` from the column FE and from superposition (the design's).
@@ -725,7 +727,8 @@ def check_design(cfg: dict, name: str, design_csv, n_phi: int, out_dir, settings
               if "strip_removed" in d and "strip_width_mm" in d else np.zeros(len(d)))
     removed = strip_rectangles(cfg, Hl, dl, strips)
     factor = float(settings.get("mesh_factors", {}).get(name, settings.get("mesh_factor", 1.0)))
-    res = solve_column(cfg, Hl, dl, n_phi, mesh_factor=factor, removed=removed, top=settings.get("top", "flat"))
+    res = solve_column(cfg, Hl, dl, n_phi, mesh_factor=factor, removed=removed, top=settings.get("top", "flat"),
+                       load_steps=settings.get("load_steps"))
     rec = res.record
     summary = {"name": name, "n_rows": int(len(d)), "n_phi": int(n_phi), "R_mm": res.problem.R,
                "converged": rec["converged"], "reason": rec["reason"], "unknowns": rec["unknowns"],

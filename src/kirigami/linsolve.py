@@ -13,6 +13,8 @@ this project's meshes are in the README and ``benchmarks/``.
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
@@ -112,18 +114,28 @@ class Pardiso:
 
 
 class DirectSolver:
-    """``x = K^-1 b`` for a sequence of symmetric tangents sharing one sparsity pattern."""
+    """``x = K^-1 b`` for a sequence of symmetric tangents sharing one sparsity pattern.
+
+    ``timing``: seconds in the symbolic analysis (once per pattern), the
+    numerical factorisations and the triangular solves, and how many
+    factorisations (SuperLU does all three in one call, booked as factorisation).
+    """
 
     def __init__(self, method: str = "auto"):
         self.method = resolve(method)
         self._pattern = None  # (indptr, indices) of the last K
         self._pardiso: Pardiso | None = None
+        self.timing = {"analyse_s": 0.0, "factor_s": 0.0, "triangular_s": 0.0, "factorisations": 0}
 
     def __call__(self, K, b: np.ndarray) -> np.ndarray:
         """``K``: a :class:`kirigami.fem.SymmetricMatrix` (upper triangle) or a full scipy matrix."""
+        self.timing["factorisations"] += 1
         if self.method == "superlu":
             full = K.full() if hasattr(K, "upper") else K
-            return spla.splu(full.tocsc(), permc_spec="MMD_AT_PLUS_A").solve(b)
+            t0 = time.perf_counter()
+            x = spla.splu(full.tocsc(), permc_spec="MMD_AT_PLUS_A").solve(b)
+            self.timing["factor_s"] += time.perf_counter() - t0
+            return x
         U = K.upper if hasattr(K, "upper") else sp.triu(K, format="csr")
         return self._solve_pardiso(U, b)
 
@@ -141,6 +153,13 @@ class DirectSolver:
                 self._pardiso.release()
             self._pattern = (U.indptr, U.indices)
             self._pardiso = Pardiso(U.indptr, U.indices)
+            t0 = time.perf_counter()
             self._pardiso.analyse(U.data)
+            self.timing["analyse_s"] += time.perf_counter() - t0
+        t0 = time.perf_counter()
         self._pardiso.factor(U.data)
-        return self._pardiso.solve(b)
+        t1 = time.perf_counter()
+        x = self._pardiso.solve(b)
+        self.timing["factor_s"] += t1 - t0
+        self.timing["triangular_s"] += time.perf_counter() - t1
+        return x

@@ -56,6 +56,8 @@ class PathResult:
     iterations: int = 0
     cutbacks: int = 0
     reason: str = ""
+    # assemble_s: gradients at step starts and tangents; solve_s: linear solves (split in "linear");
+    # line_search_s: the trial gradient (reused by the next iteration) and any backtracking energies
     timing: dict = field(default_factory=lambda: {"assemble_s": 0.0, "solve_s": 0.0, "line_search_s": 0.0})
 
 
@@ -159,6 +161,8 @@ def solve_path(problem, z0: np.ndarray, s: NewtonSettings, describe=None) -> Pat
             log.info("load %.4f failed (%s); cut back to increment %.3g", target, reason, dlam)
             if dlam < s.min_increment or out.cutbacks > s.max_cutbacks:
                 out.z, out.load, out.reason = z, lam, f"{reason} at load {target:.4f} after {out.cutbacks} cut-backs"
+                out.timing["linear"] = dict(solver.timing)
                 return out
     out.z, out.load, out.converged = z, lam, True
+    out.timing["linear"] = dict(solver.timing)
     return out

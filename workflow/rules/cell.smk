@@ -19,6 +19,7 @@ rule cell_mesh:
     resources:
         mem_mb=500,
         runtime=5,
+    priority: 20
     run:
         kw.cell_mesh(input, output, params, wildcards, log)
 
@@ -38,6 +39,7 @@ rule cell_point:
     resources:
         mem_mb=1500,
         runtime=10,
+    priority: 20
     run:
         kw.cell_point(input, output, params, wildcards, log)
 
@@ -73,6 +75,7 @@ rule cell_table:
     resources:
         mem_mb=500,
         runtime=5,
+    priority: 20
     run:
         kw.cell_table(input, output, params, wildcards, log)
 

@@ -22,6 +22,7 @@ rule column_check:
         rows=lambda wc: config["column"]["row_ranges"].get(wc.name),
         cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "column"),
     threads: 1
+    priority: 10
     run:
         kw.column_check(input, output, params, wildcards, log)
 

@@ -15,6 +15,9 @@ validate(config, schema="../schemas/config.schema.yaml")
 for _var in ("MKL_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
+# Rule priorities (`priority:`) put the study's critical path first on few cores: the cell and ring
+# sweeps and their tables (20), then the designs and their column checks (10); the sensitivity
+# studies, supercells, resolution study and renders (0) fill the idle cores.
 OUT = config["out_dir"]
 ALL_TARGETS = []
 

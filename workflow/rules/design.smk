@@ -22,6 +22,7 @@ rule design:
     resources:
         mem_mb=1000,
         runtime=60,
+    priority: 10
     run:
         kw.design(input, output, params, wildcards, log)
 

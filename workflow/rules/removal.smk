@@ -27,6 +27,7 @@ rule squash:
         f"{OUT}/benchmarks/removal/squash.tsv"
     params:
         cfg=section("geometry", "load", "ring", "elastomer", "designs", "removal"),
+    priority: 10
     run:
         kw.squash(input, output, params, wildcards, log)
 
@@ -49,6 +50,7 @@ rule calabash:
         f"{OUT}/benchmarks/removal/calabash.tsv"
     params:
         cfg=section("geometry", "load", "elastomer", "designs", "removal"),
+    priority: 10
     run:
         kw.calabash(input, output, params, wildcards, log)
 

@@ -17,6 +17,7 @@ rule ring_point:
     resources:
         mem_mb=5000,
         runtime=20,
+    priority: 20
     run:
         kw.ring_point(input, output, params, wildcards, log)
 
@@ -55,6 +56,7 @@ rule ring_table:
     resources:
         mem_mb=500,
         runtime=5,
+    priority: 20
     run:
         kw.ring_table(input, output, params, wildcards, log)
 

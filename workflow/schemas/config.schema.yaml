@@ -360,7 +360,7 @@ properties:
   column:
     type: object
     additionalProperties: false
-    required: [designs, row_ranges, mesh_factor, top, reference_cells]
+    required: [designs, row_ranges, mesh_factor, top, reference_cells, load_steps]
     description: FE check of the axisymmetric designs, a column of a design's rows (DESIGN.md section 8)
     properties:
       designs:
@@ -379,6 +379,7 @@ properties:
       mesh_factor: {type: number, exclusiveMinimum: 0.0, maximum: 4.0, description: "the column's mesh sizes over the cell's"}
       top: {enum: [flat, free], description: "flat: a cap glued on the top edge, one axial displacement; free: no condition"}
       reference_cells: {type: boolean, description: "also solve each row as a periodic cell on the column's mesh"}
+      load_steps: {type: integer, minimum: 1, maximum: 1000, description: "initial load increments of the column solve (it follows the load path)"}
       mesh_factors:
         type: object
         description: per design, a mesh_factor replacing column.mesh_factor

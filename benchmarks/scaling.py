@@ -1,0 +1,58 @@
+"""Time and peak memory of one cell solve against its unknowns, over mesh refinements: the exponents.
+
+Every mesh size of the default (``size_slit``, ``size_hinge``, ``size_panel``) is
+scaled by one factor; each solve runs in its own process so that its peak
+resident memory (``ru_maxrss``) is its own.  The exponents are least-squares
+slopes of ``log t`` and ``log RSS`` over ``log n``.
+"""
+
+import multiprocessing as mp
+import resource
+import time
+
+import numpy as np
+
+from kirigami import cell
+
+from .common import default_config, record
+
+FACTORS = (1.41, 1.0, 0.71, 0.5)
+
+
+def _solve(factor: float, H_over_L: float, d1_over_L: float, queue) -> None:
+    cfg = default_config()
+    for k in ("size_slit_mm", "size_hinge_mm", "size_panel_mm"):
+        cfg["mesh"][k] *= factor
+    sm = cell.build_mesh(cfg, H_over_L, d1_over_L)
+    t0 = time.perf_counter()
+    rec = cell.solve_cell(cfg, H_over_L, d1_over_L, sheet_mesh=sm)
+    queue.put({"factor": factor, "unknowns": rec["unknowns"], "solve_s": time.perf_counter() - t0,
+               "newton_iterations": rec["newton_iterations"], "converged": rec["converged"],
+               "peak_rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0})
+
+
+def main(H_over_L: float = 1.0, d1_over_L: float = 0.10, factors=FACTORS) -> dict:
+    ctx = mp.get_context("spawn")
+    rows = []
+    for f in factors:
+        q = ctx.Queue()
+        p = ctx.Process(target=_solve, args=(f, H_over_L, d1_over_L, q))
+        p.start()
+        rows.append(q.get())
+        p.join()
+        r = rows[-1]
+        print(f"mesh x{f}: {r['unknowns']} unknowns, {r['solve_s']:.2f} s, {r['newton_iterations']} iterations, "
+              f"peak RSS {r['peak_rss_mb']:.0f} MB")
+    n = np.log([r["unknowns"] for r in rows])
+    out = {
+        "dof_exponent": float(np.polyfit(n, np.log([r["solve_s"] for r in rows]), 1)[0]),
+        "memory_exponent": float(np.polyfit(n, np.log([r["peak_rss_mb"] for r in rows]), 1)[0]),
+        "scaling": rows,
+    }
+    print(f"time ~ n^{out['dof_exponent']:.2f}, peak memory ~ n^{out['memory_exponent']:.2f}")
+    record(out)
+    return out
+
+
+if __name__ == "__main__":
+    main()
