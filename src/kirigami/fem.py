@@ -135,7 +135,7 @@ class Term:
 
 
 class Assembler:
-    """Sums terms into a residual and a CSR tangent of ``n`` unknowns, pattern built once.
+    """Sums terms into a residual and a symmetric tangent of ``n`` unknowns (upper-triangle CSR, pattern built once).
 
     ``gradient(z)`` gives ``(Pi, r)`` and keeps each term's ``f'' dA`` so that
     ``tangent(z)`` at the same ``z`` (Newton's next step after an accepted line
