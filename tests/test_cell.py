@@ -93,3 +93,17 @@ def test_a_failed_solve_is_flagged_not_written_as_a_number(cfg):
     assert not r["converged"]
     assert r["eps_phi"] is None and r["eps_z"] is None
     assert r["reason"] and r["load_reached"] < 1.0
+
+
+def test_superlu_and_pardiso_give_the_same_cell(cfg):
+    """Both linear solvers read the assembler's symmetric tangent (SuperLU through its full matrix)."""
+    pytest.importorskip("pypardiso")
+    cfg = coarse(cfg)
+    sm = cell.build_mesh(cfg, 1.0, 0.1)
+    out = {}
+    for solver in ("superlu", "pardiso"):
+        c = {**cfg, "solver": {**cfg["solver"], "linear_solver": solver}}
+        out[solver] = cell.solve_cell(c, 1.0, 0.1, sheet_mesh=sm)
+        assert out[solver]["converged"] and out[solver]["linear_solver"] == solver
+    for k in ("eps_phi", "eps_z"):
+        assert out["superlu"][k] == pytest.approx(out["pardiso"][k], rel=1e-7, abs=1e-10)
