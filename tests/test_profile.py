@@ -22,12 +22,12 @@ def test_profile_parses():
 
 
 def test_every_rule_with_a_job_has_resources():
-    rules = (ROOT / "workflow" / "rules")
-    for smk in ("cell", "ring", "sensitivity", "strip", "design", "render"):
-        text = (rules / f"{smk}.smk").read_text()
-        for block in text.split("\nrule ")[1:]:
+    files = sorted((ROOT / "workflow" / "rules").glob("*.smk"))
+    assert len(files) >= 9
+    for smk in files:
+        for block in smk.read_text().split("\nrule ")[1:]:
             name = block.split(":", 1)[0]
-            assert "mem_mb=" in block and "runtime=" in block, f"rule {name} in {smk}.smk has no mem_mb/runtime"
+            assert "mem_mb=" in block and "runtime=" in block, f"rule {name} in {smk.name} has no mem_mb/runtime"
 
 
 @pytest.mark.skipif(not SNAKEMAKE.exists(), reason="snakemake not in the venv")

@@ -22,6 +22,9 @@ rule column_check:
         rows=lambda wc: config["column"]["row_ranges"].get(wc.name),
         cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "column"),
     threads: 1
+    resources:
+        mem_mb=7000,
+        runtime=40,
     priority: 10
     run:
         kw.column_check(input, output, params, wildcards, log)
@@ -38,6 +41,9 @@ rule design_summary:
         name="|".join(DESIGNS + ["squash", "calabash"]),
     log:
         f"{OUT}/logs/design_summary/{{name}}.log",
+    resources:
+        mem_mb=300,
+        runtime=5,
     run:
         kw.design_summary(input, output, params, wildcards, log)
 
@@ -56,6 +62,9 @@ rule superposition_figure:
         f"{OUT}/benchmarks/superposition_figure.tsv"
     params:
         names=COLUMN_DESIGNS,
+    resources:
+        mem_mb=500,
+        runtime=5,
     run:
         kw.superposition_figure(input, output, params, wildcards, log)
 

@@ -27,6 +27,9 @@ rule squash:
         f"{OUT}/benchmarks/removal/squash.tsv"
     params:
         cfg=section("geometry", "load", "ring", "elastomer", "designs", "removal"),
+    resources:
+        mem_mb=1000,
+        runtime=30,
     priority: 10
     run:
         kw.squash(input, output, params, wildcards, log)
@@ -50,6 +53,9 @@ rule calabash:
         f"{OUT}/benchmarks/removal/calabash.tsv"
     params:
         cfg=section("geometry", "load", "elastomer", "designs", "removal"),
+    resources:
+        mem_mb=1000,
+        runtime=30,
     priority: 10
     run:
         kw.calabash(input, output, params, wildcards, log)
@@ -66,6 +72,9 @@ rule supercell_point:
         f"{OUT}/benchmarks/supercell/H{{H}}_d{{d}}_{{case}}.tsv"
     params:
         cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "removal"),
+    resources:
+        mem_mb=1500,
+        runtime=10,
     run:
         kw.supercell_point(input, output, params, wildcards, log)
 
@@ -83,6 +92,9 @@ rule supercell_table:
         f"{OUT}/benchmarks/supercell_table.tsv"
     params:
         cfg=section("geometry", "load", "elastomer", "removal"),
+    resources:
+        mem_mb=500,
+        runtime=5,
     run:
         kw.supercell_table(input, output, params, wildcards, log)
 
