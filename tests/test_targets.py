@@ -80,17 +80,6 @@ AXI_BAD = [
 ]
 
 
-@pytest.mark.parametrize("text,line,words", AXI_BAD)
-def test_malformed_profile_is_refused_with_the_line(tmp_path, text, line, words):
-    p = _write(tmp_path, text)
-    with pytest.raises(TargetError) as e:
-        load_target(p, "axisymmetric")
-    msg = str(e.value)
-    assert str(p) in msg and words in msg
-    if line is not None:
-        assert f"line {line}:" in msg
-
-
 PATH_BAD = [
     ("x,z\n1,0\n1,10\n", 2, "start at (x, z) = (0, 0)"),
     ("x,z\n0,0\n0,10\n0,10\n", 4, "repeats the point of line 3"),
@@ -99,12 +88,17 @@ PATH_BAD = [
 ]
 
 
-@pytest.mark.parametrize("text,line,words", PATH_BAD)
-def test_malformed_path_is_refused_with_the_line(tmp_path, text, line, words):
+
+@pytest.mark.parametrize("kind,text,line,words",
+                         [("axisymmetric", *case) for case in AXI_BAD] + [("path", *case) for case in PATH_BAD])
+def test_malformed_target_is_refused_with_the_line(tmp_path, kind, text, line, words):
     p = _write(tmp_path, text)
     with pytest.raises(TargetError) as e:
-        load_target(p, "path")
-    assert f"line {line}:" in str(e.value) and words in str(e.value) and str(p) in str(e.value)
+        load_target(p, kind)
+    msg = str(e.value)
+    assert str(p) in msg and words in msg
+    if line is not None:
+        assert f"line {line}:" in msg
 
 
 def test_missing_file_and_unknown_kind_are_refused(tmp_path):

@@ -107,7 +107,7 @@ def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict,
         slope = float(r @ p)
         if slope >= 0.0:
             return False, z, it + 1, rnorm, "tangent not positive definite along the Newton direction"
-        alpha, r_new = 1.0, None
+        alpha = 1.0
         Pi_new, r_new = gradient(z + p, load)
         while not (np.isfinite(Pi_new) and Pi_new <= Pi + 1e-4 * alpha * slope + 1e-12 * abs(Pi)):
             alpha *= 0.5

@@ -143,13 +143,14 @@ def design(input, output, params, wildcards, log):
 
 def design_summary(input, output, params, wildcards, log):
     import json
+    from pathlib import Path
 
     from . import column
     from .logs import write_json
 
     with log_to(log[0]):
-        check = json.loads(open(input.column[0]).read()) if input.column else None
-        write_json(output[0], column.summary_with_check(json.loads(open(input.summary).read()), check))
+        check = json.loads(Path(input.column[0]).read_text()) if input.column else None
+        write_json(output[0], column.summary_with_check(json.loads(Path(input.summary).read_text()), check))
 
 
 def jar_resolution(input, output, params, wildcards, log):

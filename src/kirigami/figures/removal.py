@@ -126,20 +126,20 @@ def plot_supercell(frame, stem) -> None:
     labels = [f"H/L {h:g}\n$\\delta_1/L$ {d:g}" for h, d in zip(frame["H_over_L"], frame["delta1_over_L"])]
     bars = [("eps_phi_intact", "FE intact cell", "0.6"), ("eps_phi_cell", "FE strip $w_e$ in each cell (S15a)", "C0"),
             ("eps_phi_pair", "FE 2-cell, strip $2w_e$ in one (S15b)", "C1"), ("eps_tot_eq8", "Eq. 8", "C3")]
-    w = 0.2
+    _grouped_bars(a, frame, x, labels, bars, r"$\varepsilon_\varphi$", r"(a) hoop strain: FE supercells vs Eq. 8")
+    _grouped_bars(b, frame, x, labels, [("eps_z_intact", "FE intact", "0.6"), ("eps_z_cell", "FE S15a", "C0"),
+                                        ("eps_z_pair", "FE S15b", "C1")],
+                  r"$\varepsilon_z$", r"(b) axial strain (Eq. 8 keeps the intact cell's)")
+    save_stem(fig, stem)
+
+
+def _grouped_bars(ax, frame, x, labels, bars, ylabel: str, title: str, width: float = 0.2) -> None:
+    """One bar per ``(column, label, colour)`` of ``bars`` at each point ``x``, grouped and centred."""
+    offset = (len(bars) - 1) / 2
     for k, (col, lab, c) in enumerate(bars):
         if col in frame:
-            a.bar(x + (k - 1.5) * w, frame[col].astype(float), w, color=c, label=lab)
-    a.set_xticks(x, labels, fontsize=8)
-    a.set_ylabel(r"$\varepsilon_\varphi$")
-    a.set_title(r"(a) hoop strain: FE supercells vs Eq. 8", fontsize=10)
-    a.legend(fontsize=7)
-    for k, (col, lab, c) in enumerate([("eps_z_intact", "FE intact", "0.6"), ("eps_z_cell", "FE S15a", "C0"),
-                                       ("eps_z_pair", "FE S15b", "C1")]):
-        if col in frame:
-            b.bar(x + (k - 1) * w, frame[col].astype(float), w, color=c, label=lab)
-    b.set_xticks(x, labels, fontsize=8)
-    b.set_ylabel(r"$\varepsilon_z$")
-    b.set_title(r"(b) axial strain (Eq. 8 keeps the intact cell's)", fontsize=10)
-    b.legend(fontsize=7)
-    save_stem(fig, stem)
+            ax.bar(x + (k - offset) * width, frame[col].astype(float), width, color=c, label=lab)
+    ax.set_xticks(x, labels, fontsize=8)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
+    ax.legend(fontsize=7)
