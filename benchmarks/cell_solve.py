@@ -10,7 +10,7 @@ factorisation of the same run's tangents.
 import statistics
 import sys
 
-from kirigami import cell
+from kirigami.models import cell
 
 from .common import default_config, record, timed
 

@@ -30,7 +30,7 @@ def machine() -> dict:
 
 def record(figures: dict) -> None:
     """Merge ``figures`` into ``results/benchmarks/benchmarks.json``."""
-    from kirigami.logs import write_json
+    from kirigami.files import write_json
 
     data = json.loads(OUT.read_text()) if OUT.exists() else {}
     data.update(figures)

@@ -51,10 +51,10 @@ import time
 import numpy as np
 import scipy.sparse as sp
 
-from kirigami import fem as kfem
-from kirigami import linsolve
-from kirigami.newton import NewtonSettings, solve_path
-from kirigami.periodic import Materials, SheetProblem, affine_kinematics
+from kirigami.fem import assembly as kfem
+from kirigami.fem import linsolve
+from kirigami.fem.newton import NewtonSettings, solve_path
+from kirigami.models.sheet import Materials, SheetProblem, affine_kinematics
 
 from .common import default_config, record
 
@@ -242,7 +242,7 @@ def main(H_over_L: float = 1.0, d1_over_L: float = 0.10, stretch=(1.05, 0.0, 1.0
     """``repeats`` comparisons on the cell's mesh (``sizes``: overrides of ``cfg["mesh"]``, e.g.
     ``{"size_hinge_mm": 0.1}``); times are medians, each side timed as its ``*_solve`` says
     (mesh generation excluded).  Records the figures in ``results/benchmarks/benchmarks.json``."""
-    from kirigami import cell
+    from kirigami.models import cell
 
     cfg = default_config()
     cfg["mesh"].update(sizes or {})

@@ -1,6 +1,6 @@
 """Wall time of one ring solve (8 cells, one stiff) at the default mesh."""
 
-from kirigami import ring
+from kirigami.models import ring
 
 from .common import default_config, record, timed
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from kirigami import cell
+from kirigami.models import cell
 
 from .common import default_config, record
 

@@ -11,7 +11,8 @@ import time
 import numpy as np
 import scipy.sparse.linalg as spla
 
-from kirigami import cell, linsolve
+from kirigami.models import cell
+from kirigami.fem import linsolve
 
 from .common import default_config, record
 

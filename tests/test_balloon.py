@@ -6,8 +6,9 @@ import numpy as np
 import pytest
 
 from design_tables import fast_config, fixture_cell_strains, fixture_ring, write_cell_table, write_ring_table
-from kirigami import balloon, design
-from kirigami.tables import load_cell_table, load_ring_table
+from kirigami.design import balloons as balloon
+from kirigami.design import inverse as design
+from kirigami.inputs.tables import load_cell_table, load_ring_table
 
 CASES = {"fig1e": {"stiff": False, "figure": "Fig. 1e"},
          "fig1f": {"stiff": True, "first_column": 0, "columns_per_row": 0.0, "figure": "Fig. 1f"},

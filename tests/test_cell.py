@@ -3,8 +3,9 @@
 import numpy as np
 import pytest
 
-from kirigami import cell, geometry
-from kirigami.config import cell_params_mm
+from kirigami.models import cell
+from kirigami.geometry import sheet as geometry
+from kirigami.inputs.config import cell_params_mm
 
 from coarse import coarse
 

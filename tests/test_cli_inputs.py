@@ -196,7 +196,7 @@ def test_path_length_out_of_reach_warns(capsys, tmp_path, config_file, tables):
 
 
 def test_an_interrupted_design_leaves_the_previous_outputs_whole(capsys, tmp_path, config_file, tables, monkeypatch):
-    from kirigami.figures import design as fig
+    from kirigami.plots import design as fig
 
     rc, err, _ = run(capsys, tmp_path, config_file, tables, rows="2")
     assert rc == 0, err

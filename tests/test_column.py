@@ -4,9 +4,10 @@ import numpy as np
 import pytest
 import yaml
 
-from kirigami import cell, column
-from kirigami.newton import NewtonSettings, solve_path
-from kirigami.periodic import Materials
+from kirigami.models import cell
+from kirigami.models import column
+from kirigami.fem.newton import NewtonSettings, solve_path
+from kirigami.models.sheet import Materials
 
 from coarse import coarse
 from conftest import ROOT

@@ -7,7 +7,7 @@ import sys
 import pytest
 import yaml
 
-from kirigami.config import ConfigError, validate
+from kirigami.inputs.config import ConfigError, validate
 
 from conftest import ROOT
 
@@ -119,7 +119,7 @@ def test_every_section_refuses_an_unknown_key(cfg, section):
 
 
 def test_allowed_text_of_schema_fragments():
-    from kirigami.config import allowed
+    from kirigami.inputs.config import allowed
 
     assert allowed({"type": "number", "exclusiveMinimum": 0, "maximum": 1}) == "a number in (0, 1]"
     assert allowed({"type": "integer", "minimum": 2}) == "an integer in [2, inf)"
@@ -129,7 +129,7 @@ def test_allowed_text_of_schema_fragments():
 
 
 def test_config_file_faults_are_refused(tmp_path):
-    from kirigami.config import load
+    from kirigami.inputs.config import load
 
     with pytest.raises(ConfigError, match="does not exist"):
         load(tmp_path / "none.yaml")

@@ -14,11 +14,12 @@ from scipy.interpolate import RegularGridInterpolator
 
 from design_tables import (D_GRID, H_GRID, fast_config, fixture_cell_strains, fixture_ring, write_cell_table,
                            write_ring_table)
-from kirigami import cli, design
-from kirigami.design import (PENALTY, AxisymmetricProblem, DesignError, PathProblem, axisymmetric_rows,
+from kirigami import cli
+from kirigami.design import inverse as design
+from kirigami.design.inverse import (PENALTY, AxisymmetricProblem, DesignError, PathProblem, axisymmetric_rows,
                              optimise, path_rows, polyline_distance)
-from kirigami.tables import TableError, load_cell_table, load_ring_table
-from kirigami.targets import Target
+from kirigami.inputs.tables import TableError, load_cell_table, load_ring_table
+from kirigami.inputs.targets import Target
 
 ROOT = Path(__file__).resolve().parents[1]
 L = 12.0

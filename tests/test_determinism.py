@@ -18,8 +18,8 @@ import numpy as np
 import pytest
 import yaml
 
-from kirigami import cell
-from kirigami.mesh import load_mesh, save_mesh
+from kirigami.models import cell
+from kirigami.geometry.mesh import load_mesh, save_mesh
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY_MESH = {"order": 1, "size_slit_mm": 0.3, "size_panel_mm": 4.0, "size_hinge_mm": 0.3}

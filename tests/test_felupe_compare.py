@@ -8,9 +8,10 @@ pytest.importorskip("felupe")
 from coarse import coarse  # noqa: E402
 
 from benchmarks import felupe_compare  # noqa: E402
-from kirigami import cell, geometry  # noqa: E402
-from kirigami import config as kconfig  # noqa: E402
-from kirigami.mesh import mesh_sheet  # noqa: E402
+from kirigami.models import cell  # noqa: E402
+from kirigami.geometry import sheet as geometry  # noqa: E402
+from kirigami.inputs import config as kconfig  # noqa: E402
+from kirigami.geometry.mesh import mesh_sheet  # noqa: E402
 
 
 def coarse_cell_mesh(cfg, H_over_L=1.0, d1_over_L=0.10):

@@ -8,8 +8,9 @@ import pytest
 import skfem
 from scipy.optimize import fsolve
 
-from kirigami import cell, fem
-from kirigami.materials import GentMembrane, InterfaceLaw, NeoHookePlaneStress
+from kirigami.models import cell
+from kirigami.fem import assembly as fem
+from kirigami.fem.materials import GentMembrane, InterfaceLaw, NeoHookePlaneStress
 
 RNG = np.random.default_rng(1)
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from kirigami.geometry import GeometryError, Sheet, check_cell, sheet_slits, unit_cell
+from kirigami.geometry.sheet import GeometryError, Sheet, check_cell, sheet_slits, unit_cell
 
 L, H, D1, D2, B = 12.0, 6.0, 0.36, 0.36, 0.3
 

@@ -10,9 +10,9 @@ import pytest
 import shapely
 from shapely.geometry import LineString, box
 
-from kirigami import mesh as kmesh
-from kirigami.geometry import Sheet, sheet_slits, unit_cell
-from kirigami.mesh import load_mesh, mesh_sheet, save_mesh
+from kirigami.geometry import mesh as kmesh
+from kirigami.geometry.sheet import Sheet, sheet_slits, unit_cell
+from kirigami.geometry.mesh import load_mesh, mesh_sheet, save_mesh
 
 L, B, D2 = 12.0, 0.3, 0.36
 COARSE = dict(size_slit=0.15, size_panel=1.5, size_hinge=0.15)

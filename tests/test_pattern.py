@@ -9,11 +9,11 @@ import numpy as np
 import pytest
 
 from design_tables import write_ring_table
-from kirigami.design import Design, PathProblem, Run
-from kirigami.geometry import Sheet, Slit, sheet_slits
-from kirigami.pattern import slot_path, write_svg
-from kirigami.tables import load_ring_table
-from kirigami.targets import Target
+from kirigami.design.inverse import Design, PathProblem, Run
+from kirigami.geometry.sheet import Sheet, Slit, sheet_slits
+from kirigami.geometry.cut_file import slot_path, write_svg
+from kirigami.inputs.tables import load_ring_table
+from kirigami.inputs.targets import Target
 
 NS = {"svg": "http://www.w3.org/2000/svg"}
 L, B, D2 = 12.0, 0.3, 0.36

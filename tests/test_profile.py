@@ -48,7 +48,7 @@ def test_provenance_maps_every_file_to_its_rule_and_config(tmp_path, monkeypatch
 
     from snakemake.io import regex_from_filepattern
 
-    from kirigami import workflow as kw
+    from kirigami.pipeline import rules as kw
 
     monkeypatch.chdir(tmp_path)
     out = tmp_path / "out"

@@ -16,9 +16,11 @@ import pandas as pd
 import pytest
 import scipy.sparse as sp
 
-from kirigami import cell, logs, ring
-from kirigami.newton import NewtonSettings, solve_path
-from kirigami.tables import load_cell_table, load_ring_table
+from kirigami.models import cell
+from kirigami import files as logs
+from kirigami.models import ring
+from kirigami.fem.newton import NewtonSettings, solve_path
+from kirigami.inputs.tables import load_cell_table, load_ring_table
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "kirigami"
 TINY_MESH = {"order": 1, "size_slit_mm": 0.3, "size_panel_mm": 4.0, "size_hinge_mm": 0.3}
@@ -106,7 +108,7 @@ def failed_record(tmp_path_factory):
     cfg["mesh"] = dict(TINY_MESH)
     cfg["solver"] = {**cfg["solver"], "newton_max_iter": 2, "max_cutbacks": 1, "load_steps": 1}
     d = tmp_path_factory.mktemp("failed")
-    from kirigami.mesh import save_mesh
+    from kirigami.geometry.mesh import save_mesh
 
     save_mesh(d / "m.npz", cell.build_mesh(cfg, 0.5, 0.18))
     cell.run_point(cfg, 0.5, 0.18, d / "m.npz", d / "cell.json")
@@ -160,7 +162,7 @@ def test_interpolation_next_to_a_failed_point_is_refused(failed_record, tmp_path
 
 
 def test_the_cell_figure_crosses_out_the_failed_point(failed_record, tmp_path, monkeypatch):
-    from kirigami.figures import cell as fig
+    from kirigami.plots import cell as fig
 
     cell.gather_table(_cell_records(failed_record), tmp_path / "cells.csv")
     fig.plot_cell_strains(tmp_path / "cells.csv", tmp_path / "f.png")  # the real writer, once
@@ -195,7 +197,7 @@ def test_ring_table_figure_and_inversion_exclude_a_failed_ring(tmp_path, monkeyp
     # the cell's eps_z beside the ring's is interpolated over converged cells only (0.02 .. 0.18)
     assert frame.loc[frame.delta1_over_L == 0.06, "eps_z_cell"].iloc[0] == pytest.approx(0.3 - 0.04 / 0.16 * 0.2)
     # the ring figure crosses it out
-    from kirigami.figures import ring as rfig
+    from kirigami.plots import ring as rfig
 
     seen = []
     monkeypatch.setattr(rfig, "save", lambda f, png, pdf: seen.append(f))
@@ -214,7 +216,7 @@ def test_ring_table_figure_and_inversion_exclude_a_failed_ring(tmp_path, monkeyp
 def test_a_design_never_lands_on_a_failed_point(tmp_path):
     """The design objective charges rows without converged data; the summary lists what was excluded."""
     from design_tables import fast_config, write_cell_table
-    from kirigami import design
+    from kirigami.design import inverse as design
 
     from conftest import ROOT
 
@@ -276,7 +278,7 @@ def test_every_result_writer_in_the_package_goes_through_atomic_path():
 
 
 def test_shape_save_is_atomic():
-    src = (SRC / "shape.py").read_text()
+    src = (SRC / "design" / "shapes.py").read_text()
     body = src[src.index("def save("):]
     assert "atomic_path" in body.split("\ndef ", 1)[0]
 

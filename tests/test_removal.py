@@ -15,13 +15,13 @@ import shapely
 import yaml
 
 from design_tables import fast_config, write_cell_table, write_ring_table
-from kirigami import removal
-from kirigami.design import AxisymmetricProblem, PathProblem
-from kirigami.geometry import Sheet
-from kirigami.pattern import write_svg
-from kirigami.strip import eps_total
-from kirigami.tables import load_cell_table, load_ring_table
-from kirigami.targets import Target, TargetError
+from kirigami.design import removal
+from kirigami.design.inverse import AxisymmetricProblem, PathProblem
+from kirigami.geometry.sheet import Sheet
+from kirigami.geometry.cut_file import write_svg
+from kirigami.models.strip import eps_total
+from kirigami.inputs.tables import load_cell_table, load_ring_table
+from kirigami.inputs.targets import Target, TargetError
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGETS = ROOT / "resources" / "targets"
@@ -180,7 +180,7 @@ def test_squash_and_calabash_targets_load():
     assert t.joint_z == pytest.approx(130.0) and t.bulb.points[:, 0].max() / R == pytest.approx(1.95, abs=0.01)
     assert np.allclose(t.neck.points[0], 0.0) and t.neck_radius[-1] / R == pytest.approx(1.45, abs=1e-3)
     np.testing.assert_allclose(t.neck_in_frame[0], [0.0, 130.0])
-    from kirigami.targets import load_target
+    from kirigami.inputs.targets import load_target
 
     c = load_target(TARGETS / "calabash.csv", "axisymmetric")
     assert c.points[:, 0].max() / R > 1.45 and c.height == pytest.approx(200.0)
@@ -224,7 +224,7 @@ def test_joint_objective_reduces_to_the_two_separate_ones(tables, hoop):
                                rtol=1e-13)
     # coupled: the neck at the bulb's predicted top, one size term for the whole length
     joint = removal.JointSquashProblem(bulb, neck, coupled=True)
-    from kirigami.design import polyline_distance
+    from kirigami.design.inverse import polyline_distance
 
     for u in U:
         pa, pp = bulb.predict(u[:8]), neck.predict(u[8:])

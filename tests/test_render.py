@@ -5,9 +5,11 @@ import json
 import numpy as np
 import pytest
 
-from kirigami import pattern, render, shape
-from kirigami.geometry import Sheet
-from kirigami.targets import Target
+from kirigami.geometry import cut_file as pattern
+from kirigami.plots import render
+from kirigami.design import shapes as shape
+from kirigami.geometry.sheet import Sheet
+from kirigami.inputs.targets import Target
 
 
 @pytest.fixture

@@ -3,7 +3,8 @@
 import pytest
 import yaml
 
-from kirigami import cell, ring
+from kirigami.models import cell
+from kirigami.models import ring
 
 from coarse import coarse
 from conftest import ROOT

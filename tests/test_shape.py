@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import pyvista as pv
 
-from kirigami.shape import axisymmetric_shape, path_shape, save
+from kirigami.design.shapes import axisymmetric_shape, path_shape, save
 
 
 def test_surface_of_revolution_through_the_rows(tmp_path):

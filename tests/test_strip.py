@@ -7,9 +7,9 @@ import json
 import numpy as np
 import pytest
 
-from kirigami import config as kconfig
-from kirigami import strip
-from kirigami.strip import StripError
+from kirigami.inputs import config as kconfig
+from kirigami.models import strip
+from kirigami.models.strip import StripError
 
 MU, T, R, LZ = 0.0405, 0.5, 30.56, 1.054  # MPa, mm, mm, 1 + eps_z of the paper's example
 P10 = 0.01  # 10 kPa in MPa
@@ -75,7 +75,7 @@ def test_neo_hookean_limit():
 
 def test_thin_wall_equilibrium_against_the_membrane_material():
     """Eq. 7 from the cell model's Gent membrane: P = P11 / (r lam_phi lam_z) at F = diag(lam_phi, lam_z)."""
-    materials = pytest.importorskip("kirigami.materials")
+    materials = pytest.importorskip("kirigami.fem.materials")
     lam = np.linspace(1.0, 4.6, 30)
     F = np.zeros((2, 2, lam.size))
     F[0, 0], F[1, 1] = lam, LZ

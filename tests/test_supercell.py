@@ -7,9 +7,9 @@ import pytest
 import shapely
 
 from coarse import coarse
-from kirigami import supercell
-from kirigami.geometry import sheet_slits
-from kirigami.mesh import mesh_sheet
+from kirigami.models import supercell
+from kirigami.geometry.sheet import sheet_slits
+from kirigami.geometry.mesh import mesh_sheet
 
 
 @pytest.fixture
@@ -48,7 +48,7 @@ def test_supercell_mesh_removes_2_w_e_H(ccfg):
 
 
 def test_supercell_strip_softens_the_cell_as_eq8_says_roughly(ccfg):
-    from kirigami.removal import strip_hoop
+    from kirigami.design.removal import strip_hoop
 
     recs = [supercell.solve_case(ccfg, 1.0, 0.06, c) for c in ("intact", "cell")]
     assert all(r["converged"] for r in recs)

@@ -12,7 +12,7 @@ import pandas as pd
 import pytest
 
 from design_tables import fixture_ring
-from kirigami.targets import TargetError, load_target
+from kirigami.inputs.targets import TargetError, load_target
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGETS = ROOT / "resources" / "targets"

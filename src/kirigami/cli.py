@@ -19,9 +19,9 @@ import sys
 from pathlib import Path
 from typing import Callable
 
-from .config import ROOT, ConfigError
-from .geometry import GeometryError
-from .logs import log_to
+from kirigami.inputs.config import ROOT, ConfigError
+from kirigami.geometry.sheet import GeometryError
+from kirigami.files import log_to
 
 
 class UsageError(ValueError):
@@ -63,9 +63,9 @@ def _existing_file(path: str | Path | None, what: str) -> Path | None:
 def reach_warnings(kind: str, target_path: Path, rows: int, n_phi: int, cfg: dict, cell: Path | None,
                    ring: Path | None) -> list[str]:
     """:func:`kirigami.design.reach_warnings` on the files the command was given."""
-    from .design import reach_warnings as check
-    from .tables import load_cell_table, load_ring_table
-    from .targets import load_target
+    from kirigami.design.inverse import reach_warnings as check
+    from kirigami.inputs.tables import load_cell_table, load_ring_table
+    from kirigami.inputs.targets import load_target
 
     cells = load_cell_table(cell) if kind == "axisymmetric" else None
     table = load_ring_table(ring, cfg["ring"]["H_over_L"], cfg["ring"]["stiff_delta1_over_L"]) if kind == "path" else None
@@ -95,7 +95,7 @@ def _staged_design(name: str, target: Path, args: argparse.Namespace, cfg: dict,
     import shutil
     import tempfile
 
-    from .design import run_design
+    from kirigami.design.inverse import run_design
 
     out.mkdir(parents=True, exist_ok=True)
     stage = Path(tempfile.mkdtemp(dir=out, prefix=f".{name}.partial."))
@@ -110,8 +110,8 @@ def _staged_design(name: str, target: Path, args: argparse.Namespace, cfg: dict,
 
 
 def run_design_command(args: argparse.Namespace) -> int:
-    from . import config as kconfig
-    from .design import METHODS
+    from kirigami.inputs import config as kconfig
+    from kirigami.design.inverse import METHODS
 
     cfg = kconfig.load(args.config or _default_config())
     target = _existing_file(args.target, "target file")
@@ -168,9 +168,9 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    from .design import DesignError
-    from .tables import TableError
-    from .targets import TargetError
+    from kirigami.design.inverse import DesignError
+    from kirigami.inputs.tables import TableError
+    from kirigami.inputs.targets import TargetError
 
     try:
         return SUBCOMMANDS[args.command][1](args)

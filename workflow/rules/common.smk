@@ -2,9 +2,9 @@
 import os
 
 from snakemake.utils import validate
-from kirigami import config as kconfig
-from kirigami.logs import log_to
-from kirigami import workflow as kw
+from kirigami.inputs import config as kconfig
+from kirigami.files import log_to
+from kirigami.pipeline import rules as kw
 
 # the package's checks first (every error, one line each, field and allowed range named),
 # then Snakemake's own validation against the same schema

@@ -16,7 +16,7 @@ rule strip_calibration:
         mem_mb=500,
         runtime=5,
     run:
-        from kirigami import strip
+        from kirigami.models import strip
 
         with log_to(log[0]):
             strip.run_calibration(params.cfg, output.json, output.png, output.pdf)

@@ -1,0 +1,168 @@
+"""Newton's method on a total potential with a load ramp (knows nothing of kirigami).
+
+A *problem* offers ``assemble(z, load) -> (Pi, r, K)`` (potential, its gradient
+and exact Hessian), ``energy(z, load) -> Pi`` (``+inf`` outside the admissible
+set) and ``force_scale`` (the norm the residual tolerance is relative to).
+
+Each load step solves ``r(z; load) = 0`` by Newton with a backtracking line
+search on ``Pi`` (Armijo), so no step leaves the admissible set.  The ramp
+starts with ``load_steps`` equal increments, grows the increment after easy
+steps, halves it after a failed one (the *cut-back*), and predicts each step's
+start by extrapolating the last two converged states.  A ramp that cannot go on
+(increment below ``min_increment``, or more than ``max_cutbacks`` cut-backs)
+ends with ``converged = False`` and the last load it reached.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from kirigami.fem import linsolve
+
+log = logging.getLogger("kirigami")
+
+
+@dataclass(frozen=True)
+class NewtonSettings:
+    rtol: float = 1e-8
+    max_iter: int = 25
+    load_steps: int = 8
+    min_increment: float = 1e-4
+    max_cutbacks: int = 12
+    linear_solver: str = "auto"
+
+    @classmethod
+    def from_config(cls, solver: dict) -> "NewtonSettings":
+        return cls(
+            rtol=solver["newton_rtol"],
+            max_iter=solver["newton_max_iter"],
+            load_steps=solver["load_steps"],
+            min_increment=solver["min_load_increment"],
+            max_cutbacks=solver["max_cutbacks"],
+            linear_solver=solver["linear_solver"],
+        )
+
+
+@dataclass
+class PathResult:
+    z: np.ndarray
+    converged: bool
+    load: float
+    steps: list[dict] = field(default_factory=list)
+    iterations: int = 0
+    cutbacks: int = 0
+    reason: str = ""
+    # assemble_s: gradients at step starts and tangents; solve_s: linear solves (split in "linear");
+    # line_search_s: the trial gradient (reused by the next iteration) and any backtracking energies
+    timing: dict = field(default_factory=lambda: {"assemble_s": 0.0, "solve_s": 0.0, "line_search_s": 0.0})
+
+
+def _split(problem):
+    """``(gradient, tangent)`` of a problem: its own, or both taken from ``assemble``."""
+    if hasattr(problem, "tangent"):
+        return problem.gradient, problem.tangent
+    return (lambda z, load: problem.assemble(z, load)[:2]), (lambda z, load: problem.assemble(z, load)[2])
+
+
+def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict, solver):
+    """Solve one load step from ``z``; returns ``(converged, z, iterations, residual, reason)``.
+
+    Each iteration: the tangent ``K`` at ``z``, ``p = -K^-1 r``, then the line
+    search ``z + alpha p``.  The full step's energy comes with its gradient, so an
+    accepted full step (the usual case) hands the next iteration its residual
+    and costs no separate energy evaluation.
+    """
+    gradient, tangent = _split(problem)
+    scale = problem.force_scale
+    t0 = time.perf_counter()
+    Pi, r = gradient(z, load)
+    timing["assemble_s"] += time.perf_counter() - t0
+    for it in range(s.max_iter + 1):
+        rnorm = float(np.linalg.norm(r))
+        if not np.isfinite(Pi) or not np.isfinite(rnorm):
+            return False, z, it, rnorm, "non-finite energy or residual"
+        if rnorm <= s.rtol * scale:
+            return True, z, it, rnorm, ""
+        if it == s.max_iter:
+            break
+        t0 = time.perf_counter()
+        K = tangent(z, load)
+        t1 = time.perf_counter()
+        timing["assemble_s"] += t1 - t0
+        try:
+            p = solver(K, -r)
+        except MemoryError:
+            raise
+        except Exception as e:  # a singular or broken tangent (SuperLU, PARDISO): a failed step, not a crash
+            timing["solve_s"] += time.perf_counter() - t1
+            return False, z, it + 1, rnorm, f"linear solve failed ({type(e).__name__}: {e})"
+        t2 = time.perf_counter()
+        timing["solve_s"] += t2 - t1
+        if not np.all(np.isfinite(p)):
+            return False, z, it + 1, rnorm, "linear solve failed"
+        slope = float(r @ p)
+        if slope >= 0.0:
+            return False, z, it + 1, rnorm, "tangent not positive definite along the Newton direction"
+        alpha = 1.0
+        Pi_new, r_new = gradient(z + p, load)
+        while not (np.isfinite(Pi_new) and Pi_new <= Pi + 1e-4 * alpha * slope + 1e-12 * abs(Pi)):
+            alpha *= 0.5
+            if alpha < 1e-8:
+                timing["line_search_s"] += time.perf_counter() - t2
+                return False, z, it + 1, rnorm, "line search found no admissible descent"
+            Pi_new, r_new = problem.energy(z + alpha * p, load), None
+        z = z + alpha * p
+        log.info("  load %.4f iteration %d: |r| = %.2e, step %.3g", load, it + 1, rnorm, alpha)
+        if r_new is None:
+            Pi, r = gradient(z, load)
+        else:
+            Pi, r = Pi_new, r_new
+        timing["line_search_s"] += time.perf_counter() - t2
+    return False, z, s.max_iter, rnorm, f"no convergence in {s.max_iter} iterations"
+
+
+def solve_path(problem, z0: np.ndarray, s: NewtonSettings, describe=None) -> PathResult:
+    """Ramp the load factor from 0 to 1; ``describe(z)`` gives the quantities logged per step."""
+    z, lam, dlam = z0.copy(), 0.0, 1.0 / s.load_steps
+    prev: tuple[float, np.ndarray] | None = None
+    out = PathResult(z=z, converged=False, load=0.0)
+    solver = linsolve.DirectSolver(s.linear_solver)
+    while lam < 1.0 - 1e-12:
+        target = min(1.0, lam + dlam)
+        starts = [z]
+        if prev is not None:
+            guess = z + (z - prev[1]) * (target - lam) / (lam - prev[0])
+            if np.isfinite(problem.energy(guess, target)):
+                starts.insert(0, guess)
+        for start in starts:
+            ok, z_new, its, res, reason = newton(problem, start, target, s, out.timing, solver)
+            out.iterations += its
+            if ok:
+                break
+        if ok:
+            prev, z, lam = (lam, z), z_new, target
+            step = {"load": lam, "iterations": its, "residual": res}
+            if describe is not None:
+                step.update(describe(z))
+            out.steps.append(step)
+            log.info("load %.4f converged in %d iterations, |r| = %.2e %s", lam, its, res,
+                     " ".join(f"{k}={v:.5g}" for k, v in step.items() if k not in ("load", "iterations", "residual")))
+            if its <= 4:
+                dlam = min(2.0 * dlam, 1.0)
+            elif its <= 8:
+                dlam = min(1.5 * dlam, 1.0)
+        else:
+            out.cutbacks += 1
+            dlam *= 0.5
+            log.info("load %.4f failed (%s); cut back to increment %.3g", target, reason, dlam)
+            if dlam < s.min_increment or out.cutbacks > s.max_cutbacks:
+                out.z, out.load, out.reason = z, lam, f"{reason} at load {target:.4f} after {out.cutbacks} cut-backs"
+                out.timing["linear"] = dict(solver.timing)
+                return out
+    out.z, out.load, out.converged = z, lam, True
+    out.timing["linear"] = dict(solver.timing)
+    return out

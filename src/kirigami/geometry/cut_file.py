@@ -1,0 +1,132 @@
+"""The laser-cut file of a design: the flat kirigami sheet as SVG at true scale.
+
+The sheet is the same :class:`kirigami.geometry.Sheet` the FE models mesh,
+unrolled: ``x`` around (``n_phi`` cells, width ``n_phi L``), ``y`` along the
+axis (row 0 at the bottom).  Its slits are :func:`kirigami.geometry.sheet_slits`
+with ``periodic_y=False`` (the bottom and top edges cut through the slits on
+them, as in the column model) clipped to the sheet: a slit on the seam
+``x = 0`` appears as its two halves, one at each side edge, which meet when
+the sheet is rolled.
+
+Units are mm: ``width="...mm" height="...mm"`` and a ``viewBox`` in mm, so one
+user unit is one millimetre; the SVG ``y`` runs down, so ``Y = height - y``.
+Every slit is one closed ``<path class="slit">``: a slot with semicircular
+tips (two lines and two arcs) when it lies inside the sheet, the clipped slot
+outline (polygon, tips as polylines) where the sheet's edge cuts it.  The
+sheet's outline is a separate path.  *Removed regions* (cells or strips cut
+out of the sheet, a later design step) are rectangles passed as ``removed``:
+each is drawn as a cut outline and slits are clipped out of it.
+"""
+
+from __future__ import annotations
+
+import xml.etree.ElementTree as ET
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+import shapely
+from shapely.geometry import LineString, Polygon, box
+
+from kirigami.geometry.sheet import Sheet, Slit, sheet_slits
+from kirigami.files import atomic_path
+
+SVG_NS = "http://www.w3.org/2000/svg"
+CUT_STROKE = "#ff0000"       # slits and removed regions: cut
+OUTLINE_STROKE = "#0000ff"   # the sheet's outline: cut last
+STROKE_MM = 0.05
+TOL = 1e-9
+
+
+def _fmt(v: float) -> str:
+    s = f"{v:.4f}".rstrip("0").rstrip(".")
+    return "0" if s in ("-0", "") else s
+
+
+def slot_path(s: Slit, height: float) -> str:
+    """Closed SVG path of a slot with semicircular tips (SVG coordinates, ``Y = height - y``)."""
+    p0 = np.array([s.x0, height - s.y0])
+    p1 = np.array([s.x1, height - s.y1])
+    a = s.b / 2.0
+    L = np.linalg.norm(p1 - p0)
+    t = (p1 - p0) / L if L > 0 else np.array([1.0, 0.0])
+    n = np.array([-t[1], t[0]])
+    # sweep-flag 1 turns the positive-angle way; going from +n to -n through +t at p1 is positive iff n x t > 0
+    sweep = 1 if n[0] * t[1] - n[1] * t[0] > 0 else 0
+    A, B, C, D = p0 + a * n, p1 + a * n, p1 - a * n, p0 - a * n
+    r = _fmt(a)
+    return (f"M{_fmt(A[0])},{_fmt(A[1])} L{_fmt(B[0])},{_fmt(B[1])} "
+            f"A{r},{r} 0 0 {sweep} {_fmt(C[0])},{_fmt(C[1])} L{_fmt(D[0])},{_fmt(D[1])} "
+            f"A{r},{r} 0 0 {sweep} {_fmt(A[0])},{_fmt(A[1])} Z")
+
+
+def _ring_path(coords, height: float) -> str:
+    xy = np.asarray(coords)[:-1]
+    return "M" + " L".join(f"{_fmt(x)},{_fmt(height - y)}" for x, y in xy) + " Z"
+
+
+def _polygon_paths(geom, height: float) -> list[str]:
+    polys = [geom] if isinstance(geom, Polygon) else [g for g in getattr(geom, "geoms", []) if isinstance(g, Polygon)]
+    out = []
+    for p in polys:
+        if p.area <= TOL:
+            continue
+        out.append(" ".join([_ring_path(p.exterior.coords, height)]
+                            + [_ring_path(i.coords, height) for i in p.interiors]))
+    return out
+
+
+def slit_paths(sheet: Sheet, removed: Sequence[tuple[float, float, float, float]] = ()) -> list[str]:
+    """One closed path per slit (or per piece of a slit) inside the sheet, outside the removed regions."""
+    W, Ht = sheet.width, sheet.height
+    frame = box(0.0, 0.0, W, Ht)
+    cut = shapely.union_all([box(*r) for r in removed]) if removed else None
+    paths = []
+    for s in sheet_slits(sheet, periodic_y=False):
+        a = s.b / 2.0
+        inside = (min(s.x0, s.x1) - a >= -TOL and max(s.x0, s.x1) + a <= W + TOL
+                  and min(s.y0, s.y1) - a >= -TOL and max(s.y0, s.y1) + a <= Ht + TOL)
+        if inside and (cut is None or not cut.intersects(LineString([(s.x0, s.y0), (s.x1, s.y1)]).buffer(a))):
+            paths.append(slot_path(s, Ht))
+            continue
+        slot = LineString([(s.x0, s.y0), (s.x1, s.y1)]).buffer(a, quad_segs=12)
+        piece = slot.intersection(frame)
+        if cut is not None:
+            piece = piece.difference(cut)
+        paths += _polygon_paths(piece, Ht)
+    return paths
+
+
+def write_svg(sheet: Sheet, path: str | Path, removed: Sequence[tuple[float, float, float, float]] = (),
+              title: str = "kirigami sheet") -> int:
+    """Write the cut file of ``sheet`` to ``path``; returns the number of slit paths.
+
+    ``removed``: rectangles ``(x0, y0, x1, y1)`` in sheet mm cut out of the sheet.
+    """
+    W, Ht = sheet.width, sheet.height
+    ET.register_namespace("", SVG_NS)
+    root = ET.Element(f"{{{SVG_NS}}}svg", {"width": f"{_fmt(W)}mm", "height": f"{_fmt(Ht)}mm",
+                                          "viewBox": f"0 0 {_fmt(W)} {_fmt(Ht)}", "version": "1.1"})
+    ET.SubElement(root, f"{{{SVG_NS}}}title").text = title
+    ET.SubElement(root, f"{{{SVG_NS}}}desc").text = (
+        f"{sheet.n_cols} cells around (L = {sheet.L:g} mm), {sheet.n_rows} rows, H = "
+        + ", ".join(f"{h:.3f}" for h in sheet.H) + f" mm (bottom to top); slit width b = {sheet.b:g} mm, "
+        f"delta2 = {sheet.delta2:g} mm. Units: mm. Red: cut slits; blue: sheet outline. The seam x = 0 / x = W "
+        "joins when the sheet is rolled.")
+    style = {"fill": "none", "stroke-width": _fmt(STROKE_MM)}
+    outline = ET.SubElement(root, f"{{{SVG_NS}}}g", {"id": "outline", "stroke": OUTLINE_STROKE, **style})
+    ET.SubElement(outline, f"{{{SVG_NS}}}path", {"class": "outline",
+                                                "d": f"M0,0 L{_fmt(W)},0 L{_fmt(W)},{_fmt(Ht)} L0,{_fmt(Ht)} Z"})
+    slits = ET.SubElement(root, f"{{{SVG_NS}}}g", {"id": "slits", "stroke": CUT_STROKE, **style})
+    paths = slit_paths(sheet, removed)
+    for d in paths:
+        ET.SubElement(slits, f"{{{SVG_NS}}}path", {"class": "slit", "d": d})
+    if removed:
+        g = ET.SubElement(root, f"{{{SVG_NS}}}g", {"id": "removed", "stroke": CUT_STROKE, **style})
+        for d in _polygon_paths(shapely.union_all([box(*r) for r in removed]).intersection(box(0, 0, W, Ht)), Ht):
+            ET.SubElement(g, f"{{{SVG_NS}}}path", {"class": "removed", "d": d})
+    tree = ET.ElementTree(root)
+    ET.indent(tree)
+    with atomic_path(path) as tmp:
+        tree.write(tmp, encoding="utf-8", xml_declaration=True)
+    return len(paths)

@@ -1,0 +1,166 @@
+r"""FE check of strip removal (the paper's Fig. S15): periodic supercells with a bare-elastomer strip.
+
+The unit-cell FE of :mod:`kirigami.cell` on a periodic sheet of ``n`` cells
+around and one row, ``[0, n L] x [0, H]``, with a vertical strip of plastic cut
+away (``mesh_sheet(..., removed=[rect])``: the strip is ``"void"``, elastomer
+only).  Same fields, energies and pressure potential as the cell,
+
+.. math::
+
+    \Pi_\mathrm{ext} = -\tfrac12 \bar P\, (n L) H\, \lambda_\varphi^2 \lambda_z ,
+
+so the supercell's macro stretches are the averages the balloon sees.  Three
+cases per ``(H/L, delta1/L)``:
+
+* ``intact``: the plain cell (``n = 1``), the kirigami's ``eps_phi``, ``eps_z``;
+* ``cell`` (S15a): ``n = 1`` with a strip of width ``w_e`` inside the cell,
+  centred at ``x = L/4`` (midway between the two hinge columns);
+* ``pair`` (S15b, the design's layout): ``n = 2``, a strip of width ``2 w_e``
+  in the first cell only, centred at ``x = L/4``.
+
+Both remove the fraction ``w_e / L`` of the circumference, the same as Eq. 8,
+
+.. math::
+
+    \varepsilon_\mathrm{tot} = \frac{(L - w_e)\,\varepsilon_\varphi + w_e\,\varepsilon_\varphi^e(\varepsilon_z)}{L},
+
+with ``eps_phi``, ``eps_z`` of the intact cell and ``eps_phi_e`` the strip
+model's (Eq. 7 at the row's ``eps_z``).  ``2 w_e`` follows the per-row rule of
+:func:`kirigami.removal.strip_width`.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+
+import numpy as np
+
+from kirigami.inputs import config as kconfig
+from kirigami.geometry import sheet as geometry
+from kirigami.models.cell import cylinder_pressure, mesh_sizes, strains
+from kirigami.files import write_csv, write_json
+from kirigami.fem.newton import NewtonSettings, solve_path
+from kirigami.models.sheet import Materials, SheetProblem, affine_kinematics
+
+log = logging.getLogger("kirigami")
+
+CASES = ("intact", "cell", "pair")
+
+
+def case_geometry(cfg: dict, H_over_L: float, d1_over_L: float, case: str):
+    """``(sheet, removed rectangles, w_e)`` of a supercell case (mm); ``w_e`` is the Eq. 8 width per cell."""
+    from kirigami.design.removal import strip_rect, strip_width
+
+    if case not in CASES:
+        raise ValueError(f"supercell case {case!r} is not one of {', '.join(CASES)}")
+    p = kconfig.cell_params_mm(cfg, H_over_L, d1_over_L)
+    L, H, d1 = p["L"], p["H"], p["delta1"]
+    n = 2 if case == "pair" else 1
+    sheet = geometry.Sheet(L=L, b=p["b"], delta2=p["delta2"], H=np.array([H]), delta1=np.full((1, n), d1))
+    two_w_e = float(strip_width(d1, L, p["b"], cfg["removal"]["strip_rule"]))
+    if case == "intact":
+        return sheet, [], two_w_e / 2
+    width = two_w_e if case == "pair" else two_w_e / 2
+    return sheet, [strip_rect(0, 0.0, H, L, width, d1, p["b"])], two_w_e / 2
+
+
+def build_mesh(cfg: dict, H_over_L: float, d1_over_L: float, case: str):
+    from kirigami.geometry.mesh import mesh_sheet
+
+    sheet, removed, _ = case_geometry(cfg, H_over_L, d1_over_L, case)
+    return mesh_sheet(sheet, periodic_y=True, removed=removed, **mesh_sizes(cfg))
+
+
+def removed_area(sheet_mesh) -> float:
+    """Area of the ``"void"`` triangles (slits and removed strips), mm^2."""
+    m = sheet_mesh.mesh
+    x, y = m.p[:, m.t]
+    area = 0.5 * ((x[1] - x[0]) * (y[2] - y[0]) - (x[2] - x[0]) * (y[1] - y[0]))
+    return float(area[~sheet_mesh.plastic].sum())
+
+
+def solve_case(cfg: dict, H_over_L: float, d1_over_L: float, case: str, sheet_mesh=None) -> dict:
+    """Inflate one supercell case to ``Pbar``: strains, cost, the removed width."""
+    t0 = time.perf_counter()
+    _, removed, w_e = case_geometry(cfg, H_over_L, d1_over_L, case)
+    if sheet_mesh is None:
+        sheet_mesh = build_mesh(cfg, H_over_L, d1_over_L, case)
+    ext = cylinder_pressure(cfg["load"]["Pbar_N_per_mm"], sheet_mesh.width, sheet_mesh.height)
+    problem = SheetProblem(sheet_mesh, Materials.from_config(cfg), affine_kinematics(), ext, order=cfg["mesh"]["order"])
+    log.info("supercell %s H/L=%.3f delta1/L=%.3f: %d unknowns, %d triangles, removed %s", case, H_over_L, d1_over_L,
+             problem.n, sheet_mesh.mesh.t.shape[1], removed)
+    path = solve_path(problem, problem.z0, NewtonSettings.from_config(cfg["solver"]),
+                      describe=lambda z: strains(problem, z))
+    rec = {"H_over_L": H_over_L, "delta1_over_L": d1_over_L, "case": case, "n_cells": int(round(sheet_mesh.width /
+           cfg["geometry"]["L_mm"])), "w_e_mm": w_e, "removed": [list(r) for r in removed],
+           "void_area_mm2": removed_area(sheet_mesh), "converged": path.converged, "reason": path.reason,
+           "load_reached": path.load, "newton_iterations": path.iterations, "unknowns": problem.n,
+           "triangles": int(sheet_mesh.mesh.t.shape[1]), "wall_time_s": time.perf_counter() - t0}
+    if path.converged:
+        rec.update(strains(problem, path.z))
+    else:
+        rec.update({"eps_phi": None, "eps_z": None, "gamma": None})
+        log.warning("supercell %s H/L=%.3f delta1/L=%.3f FAILED: %s", case, H_over_L, d1_over_L, path.reason)
+    return rec
+
+
+def run_point(cfg: dict, H_over_L: float, d1_over_L: float, case: str, out_json) -> dict:
+    rec = solve_case(cfg, H_over_L, d1_over_L, case)
+    write_json(out_json, rec)
+    return rec
+
+
+def compare(records: list[dict], cfg: dict):
+    """One line per ``(H/L, delta1/L)``: FE of the three cases against Eq. 8 (the design's estimate).
+
+    ``eps_tot_eq8`` uses the intact cell's ``eps_phi`` and ``eps_phi_e`` at its ``eps_z`` (what the
+    design does); ``eps_tot_eq8_own_eps_z`` the same with ``eps_phi_e`` at the supercell's own FE ``eps_z``.
+    """
+    import pandas as pd
+
+    from kirigami.design.removal import strip_hoop
+    from kirigami.models.strip import eps_total
+
+    L = cfg["geometry"]["L_mm"]
+    R = cfg["removal"]["n_phi"] * L / (2 * np.pi)
+    hoop = strip_hoop(cfg, R)
+    by = {}
+    for r in records:
+        by.setdefault((round(r["H_over_L"], 6), round(r["delta1_over_L"], 6)), {})[r["case"]] = r
+    lines = []
+    for (H, d), cases in sorted(by.items()):
+        it = cases.get("intact", {})
+        ok = bool(it.get("converged"))
+        w_e = next(iter(cases.values()))["w_e_mm"]
+        line = {"H_over_L": H, "delta1_over_L": d, "w_e_mm": w_e, "strip_width_pair_mm": 2 * w_e,
+                "eps_phi_intact": it.get("eps_phi"), "eps_z_intact": it.get("eps_z")}
+        if ok:
+            e_e = float(hoop(it["eps_z"]))
+            line["eps_phi_e"] = e_e
+            line["eps_tot_eq8"] = float(eps_total(it["eps_phi"], e_e, w_e, L))
+        for c in ("cell", "pair"):
+            rc = cases.get(c, {})
+            line[f"eps_phi_{c}"] = rc.get("eps_phi")
+            line[f"eps_z_{c}"] = rc.get("eps_z")
+            line[f"converged_{c}"] = bool(rc.get("converged"))
+            line[f"void_area_{c}_mm2"] = rc.get("void_area_mm2")
+            if ok and rc.get("converged"):
+                line[f"eps_tot_eq8_own_eps_z_{c}"] = float(eps_total(it["eps_phi"], float(hoop(rc["eps_z"])), w_e, L))
+                line[f"rel_error_eq8_{c}"] = (line["eps_tot_eq8"] - rc["eps_phi"]) / rc["eps_phi"]
+        line["converged_intact"] = ok
+        lines.append(line)
+    return pd.DataFrame(lines)
+
+
+def gather(records: list[dict], cfg: dict, out_csv, figure_stem) -> "pd.DataFrame":
+    from kirigami.plots import removal as fig
+
+    frame = compare(records, cfg)
+    write_csv(out_csv, frame)
+    fig.plot_supercell(frame, figure_stem)
+    for _, r in frame.iterrows():
+        log.info("supercell H/L=%.3f d=%.3f: eps_phi intact %s, S15a %s, S15b %s, Eq. 8 %s", r["H_over_L"],
+                 r["delta1_over_L"], r.get("eps_phi_intact"), r.get("eps_phi_cell"), r.get("eps_phi_pair"),
+                 r.get("eps_tot_eq8"))
+    return frame

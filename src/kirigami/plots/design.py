@@ -1,0 +1,141 @@
+"""Figures of the inverse design: each design against its target, and the jar resolution study.
+
+Design figure (``jar.png``, ``hook.png``): (a) the target and the predicted
+shape (axisymmetric: the profile ``r(z)`` mirrored about the axis with the
+rows' points ``(r^i, z^i)``; path: the centre line with the rows' points
+``(x^i, z^i)``, coloured by the side of their stiff cell); (b) the design map,
+one band per kirigami row bottom to top, as the paper's Figs. 2d and 3e
+(``H/L`` and ``delta1/L`` per row; for a path ``beta`` and ``delta1/L``); the
+legend carries every optimiser's objective.  Resolution figure
+(``jar_resolution.png``): the predicted profile's mismatch over ``R`` and the objective
+against ``n_z``, one curve per ``n_phi`` (the paper's Fig. S12).
+"""
+
+from __future__ import annotations
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from kirigami.plots import save_stem  # noqa: E402
+
+
+def _objectives_text(design) -> str:
+    return "\n".join(f"{k}{' (kept)' if k == design.best else ''}: {r.objective:.4g} mm, "
+                     f"{r.evaluations} evals, {r.wall_time_s:.1f} s" for k, r in design.runs.items())
+
+
+def profile_axes(ax, R: float) -> None:
+    """A meridian plot ``(+-r, z)`` at true scale, the deflated radius ``R`` marked on both sides."""
+    for s in (1, -1):
+        ax.axvline(s * R, color="0.7", lw=0.6, ls=":")
+    ax.set_xlabel("r (mm)")
+    ax.set_ylabel("z (mm)")
+    ax.set_aspect("equal")
+
+
+def _axisymmetric(design, target, axes) -> None:
+    ax, ax_h, ax_d = axes
+    p = design.prediction
+    R = design.problem.R
+    rt, zt = target.points.T
+    for s in (1, -1):
+        ax.plot(s * rt, zt, color="0.3", lw=2, label="target" if s == 1 else None)
+    r_line = np.r_[p["r_mm"][0], p["r_mm"], p["r_mm"][-1]]
+    z_line = np.r_[0.0, p["z_mm"], p["z_top_mm"]]
+    for s in (1, -1):
+        ax.plot(s * r_line, z_line, color="C0", lw=1.2, ls="--", label="predicted" if s == 1 else None)
+        ax.plot(s * p["r_mm"], p["z_mm"], "o", color="C0", ms=4, label="rows $(r^i, z^i)$" if s == 1 else None)
+    ax.axhline(p["z_top_mm"], color="C0", lw=0.6, ls=":")
+    profile_axes(ax, R)
+    ax.set_title(f"(a) {design.name}: target and predicted profile\n$n_z$ = {design.problem.n_rows}, "
+                 f"$n_\\varphi$ = {design.problem.n_phi}, R = {R:.1f} mm", fontsize=10)
+    ax.legend(fontsize=7, loc="lower center")
+    n = design.problem.n_rows
+    rows = np.arange(n)
+    ax_h.barh(rows, p["H_over_L"], color=plt.cm.viridis((p["H_over_L"] - 0.5) / 1.5), edgecolor="k", lw=0.4)
+    ax_h.set_xlim(0, 2.1)
+    ax_h.set_xlabel("$H/L$")
+    ax_h.set_ylabel("row (base = 0)")
+    ax_d.barh(rows, p["delta1_over_L"], color=plt.cm.magma(0.2 + 3.5 * p["delta1_over_L"]), edgecolor="k", lw=0.4)
+    ax_d.set_xlim(0, 0.19)
+    ax_d.set_xlabel(r"$\delta_1/L$")
+    for a, v, f in ((ax_h, p["H_over_L"], "{:.2f}"), (ax_d, p["delta1_over_L"], "{:.3f}")):
+        for i, x in enumerate(v):
+            a.text(x, i, " " + f.format(x), va="center", fontsize=6)
+        a.set_yticks(rows if n <= 20 else rows[::5])
+    ax_h.set_title("(b) design map", fontsize=10, loc="left")
+
+
+def _path(design, target, axes) -> None:
+    ax, ax_b, ax_d = axes
+    p = design.prediction
+    xt, zt = target.points.T
+    ax.plot(xt, zt, color="0.3", lw=2, label="target path")
+    x = np.r_[0.0, p["x_mm"]]
+    z = np.r_[0.0, p["z_mm"]]
+    ax.plot(x, z, color="C0", lw=1.2, ls="--", label="predicted centre line")
+    straight = np.abs(p["beta_rad"]) < 0.01 * design.problem.beta_max
+    pos = (p["beta_rad"] >= 0) & ~straight
+    neg = (p["beta_rad"] < 0) & ~straight
+    for sel, mk, col, lab in ((pos, "o", "C0", r"row, stiff cell at $\varphi = 0$"),
+                              (neg, "s", "C3", r"row, stiff cell at $\varphi = \pi$"),
+                              (straight, "o", "0.6", r"straight row ($|\beta| < 1\%$ of max)")):
+        if sel.any():
+            ax.plot(p["x_mm"][sel], p["z_mm"][sel], mk, color=col, ms=3.5, label=lab)
+    colours = np.where(straight, "0.6", np.where(pos, "C0", "C3"))
+    ax.set_xlabel("x (mm)")
+    ax.set_ylabel("z (mm)")
+    ax.set_aspect("equal")
+    ax.set_title(f"(a) {design.name}: target and predicted centre line\n$n_z$ = {design.problem.n_rows}, "
+                 f"$n_\\varphi$ = {design.problem.n_phi}, $H/L$ = {design.problem.ring.H_over_L:g}", fontsize=10)
+    ax.legend(fontsize=7, loc="best")
+    n = design.problem.n_rows
+    rows = np.arange(n)
+    ax_b.barh(rows, np.degrees(p["beta_rad"]), color=colours, edgecolor="k", lw=0.3)
+    bm = np.degrees(design.problem.beta_max)
+    ax_b.set_xlim(-1.1 * bm, 1.1 * bm)
+    for s in (-1, 1):
+        ax_b.axvline(s * bm, color="0.5", lw=0.6, ls=":")
+    ax_b.set_xlabel(r"$\beta^i = \cos\varphi^i\,\Delta\theta^i$ (deg)")
+    ax_b.set_ylabel("row (base = 0)")
+    ax_d.barh(rows, p["delta1_over_L"], color=colours, edgecolor="k", lw=0.3)
+    ax_d.set_xlim(0, 0.19)
+    ax_d.set_xlabel(r"soft cells' $\delta_1/L$")
+    for a in (ax_b, ax_d):
+        a.set_yticks(rows if n <= 20 else rows[::5])
+    ax_b.set_title("(b) design map", fontsize=10, loc="left")
+
+
+def plot_design(design, target, stem) -> None:
+    """Write ``stem.png`` and ``stem.pdf``: target vs predicted shape and the design map."""
+    fig = plt.figure(figsize=(11, 6.2))
+    gs = fig.add_gridspec(1, 3, width_ratios=[1.6, 1, 1], wspace=0.35)
+    axes = [fig.add_subplot(gs[0, 0]), fig.add_subplot(gs[0, 1])]
+    axes.append(fig.add_subplot(gs[0, 2], sharey=axes[1]))
+    (_axisymmetric if design.kind == "axisymmetric" else _path)(design, target, axes)
+    fig.text(0.5, -0.02, _objectives_text(design), ha="center", va="top", fontsize=8, family="monospace")
+    save_stem(fig, stem)
+
+
+def plot_resolution(frame, stem) -> None:
+    """Write ``stem.png`` and ``stem.pdf``: jar mismatch against ``n_z`` per ``n_phi`` (Fig. S12)."""
+    fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
+    for k, (n_phi, g) in enumerate(frame.groupby("n_phi")):
+        g = g.sort_values("n_z")
+        a.plot(g["n_z"], g["shape_mismatch_over_R"], "o-", color=f"C{k}", label=f"$n_\\varphi$ = {n_phi}")
+        b.plot(g["n_z"], g["objective_over_R"], "o-", color=f"C{k}", label=f"$n_\\varphi$ = {n_phi}")
+    a.set_xlabel("rows $n_z$")
+    a.set_ylabel("profile mismatch / R")
+    a.set_title("(a) predicted profile vs target (mean distance)", fontsize=10)
+    b.set_xlabel("rows $n_z$")
+    b.set_ylabel("objective (Eq. 1) / R")
+    b.set_title("(b) the optimised objective", fontsize=10)
+    for ax, col in ((a, "shape_mismatch_over_R"), (b, "objective_over_R")):
+        if (frame[col] > 0).all():
+            ax.set_yscale("log")
+    a.legend(fontsize=8)
+    fig.suptitle("jar resolution: target kept in units of R = $n_\\varphi$ L / 2$\\pi$", fontsize=10)
+    save_stem(fig, stem)
