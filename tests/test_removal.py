@@ -16,6 +16,8 @@ import yaml
 
 from design_tables import fast_config, write_cell_table, write_ring_table
 from kirigami.design import removal
+from kirigami.geometry import strips
+from kirigami.inputs import targets
 from kirigami.design.inverse import AxisymmetricProblem, PathProblem
 from kirigami.geometry.sheet import Sheet
 from kirigami.geometry.cut_file import write_svg
@@ -56,8 +58,8 @@ def test_eq8_by_hand():
     # the paper's example: L = 12, w_e = 2.64 mm (delta1/L = 0.03), eps_phi = 0.428, eps_phi_e = 3.59
     assert eps_total(0.428, 3.59, 2.64, L) == pytest.approx((9.36 * 0.428 + 2.64 * 3.59) / 12, abs=1e-14)
     assert eps_total(0.428, 3.59, 2.64, L) == pytest.approx(1.123640, abs=1e-6)
-    assert removal.strip_width(0.36, L, B, "paper") == pytest.approx(5.28)
-    assert removal.strip_width(0.36, L, B, "tip_to_tip") == pytest.approx(4.98)
+    assert strips.strip_width(0.36, L, B, "paper") == pytest.approx(5.28)
+    assert strips.strip_width(0.36, L, B, "tip_to_tip") == pytest.approx(4.98)
     # a ring row of 16 with one cell removed on each side: (14 * 0.03 + 2 * 3.6) / 16
     assert removal.ring_hoop(0.03, 3.6, 16, 1) == pytest.approx(0.47625)
     assert removal.ring_hoop(0.03, 3.6, 16, 0) == pytest.approx(0.03)
@@ -88,23 +90,23 @@ def test_strip_rows_follow_eq8(tables, hoop):
 
 
 def test_removal_never_makes_an_infeasible_pattern():
-    with pytest.raises(removal.RemovalError, match="not narrower than the cell"):
-        removal.check_strip(12.0, L, 0.24)
-    with pytest.raises(removal.RemovalError, match="not narrower than the cell"):
-        removal.strip_rect(0, 0.0, 6.0, L, 13.0, 0.24)
-    with pytest.raises(removal.RemovalError, match="delta1 hinges"):
-        removal.check_strip(5.6, L, 0.36)          # L/2 - 2 delta1 = 5.28
-    with pytest.raises(removal.RemovalError, match="must be > 0"):
-        removal.check_strip(0.0, L, 0.36)
-    with pytest.raises(removal.RemovalError, match="strip rule"):
-        removal.strip_width(0.36, L, B, "wide")
-    with pytest.raises(removal.RemovalError, match="even number"):
-        removal.strip_cells(15)
-    with pytest.raises(removal.RemovalError, match="m <="):
+    with pytest.raises(strips.RemovalError, match="not narrower than the cell"):
+        strips.check_strip(12.0, L, 0.24)
+    with pytest.raises(strips.RemovalError, match="not narrower than the cell"):
+        strips.strip_rect(0, 0.0, 6.0, L, 13.0, 0.24)
+    with pytest.raises(strips.RemovalError, match="delta1 hinges"):
+        strips.check_strip(5.6, L, 0.36)          # L/2 - 2 delta1 = 5.28
+    with pytest.raises(strips.RemovalError, match="must be > 0"):
+        strips.check_strip(0.0, L, 0.36)
+    with pytest.raises(strips.RemovalError, match="strip rule"):
+        strips.strip_width(0.36, L, B, "wide")
+    with pytest.raises(strips.RemovalError, match="even number"):
+        strips.strip_cells(15)
+    with pytest.raises(strips.RemovalError, match="m <="):
         removal.removed_columns(0, 16, 4)
     # every delta1 of the design range leaves room for the per-row strip
-    for rule in removal.STRIP_RULES:
-        w = removal.strip_width(np.linspace(0.02, 0.18, 9) * L, L, B, rule)
+    for rule in strips.STRIP_RULES:
+        w = strips.strip_width(np.linspace(0.02, 0.18, 9) * L, L, B, rule)
         assert np.all((w > 0) & (w < L / 2))
 
 
@@ -113,7 +115,7 @@ def test_constant_w_e_bounds_the_strip_rows_hinges(tables, hoop):
     t = Target("axisymmetric", np.array([[50.0, 0.0], [50.0, 100.0]]))
     p = removal.StripAxisymmetricProblem(t, cells, 2, 16, L, [True, False], hoop, B, "paper", w_e_const=2.53)
     assert p.hi[2] == pytest.approx((6 - 5.06) / 2 / L) and p.hi[3] == pytest.approx(0.18)
-    with pytest.raises(removal.RemovalError, match="fits no cell"):
+    with pytest.raises(strips.RemovalError, match="fits no cell"):
         removal.StripAxisymmetricProblem(t, cells, 2, 16, L, [True, False], hoop, B, "paper", w_e_const=2.9)
 
 
@@ -144,17 +146,17 @@ def test_svg_cuts_out_the_strips(tmp_path):
     d1 = np.array([0.24, 0.6, 1.2])
     n_phi = 4
     sheet = Sheet(L=L, b=B, delta2=0.36, H=H, delta1=np.repeat(d1[:, None], n_phi, 1))
-    w_e = removal.strip_width(d1, L, B) / 2
-    strips = np.array([True, False, True])
-    rects = removal._strip_rects(H, d1, w_e, strips, n_phi, L, B)
-    assert len(rects) == 2 * len(removal.strip_cells(n_phi))
+    w_e = strips.strip_width(d1, L, B) / 2
+    with_strips = np.array([True, False, True])
+    rects = removal._strip_rects(H, d1, w_e, with_strips, n_phi, L, B)
+    assert len(rects) == 2 * len(strips.strip_cells(n_phi))
     write_svg(sheet, tmp_path / "cut.svg", removed=rects)
     root = ET.parse(tmp_path / "cut.svg").getroot()
     Ht = sheet.height
     polys = [shapely.Polygon(np.column_stack([p[:, 0], Ht - p[:, 1]]))
              for e in root.findall(".//svg:g[@id='removed']/svg:path", NS) for p in _path_polygons(e.get("d"))]
     area = sum(p.area for p in polys)
-    assert area == pytest.approx(sum(len(removal.strip_cells(n_phi)) * 2 * w_e[i] * H[i] for i in np.flatnonzero(strips)),
+    assert area == pytest.approx(sum(len(strips.strip_cells(n_phi)) * 2 * w_e[i] * H[i] for i in np.flatnonzero(with_strips)),
                                  rel=1e-6)
     # each removed strip is 2 w_e wide, its row tall, centred at L/4 of an even cell
     for p in polys:
@@ -175,7 +177,7 @@ def test_svg_cuts_out_the_strips(tmp_path):
 
 
 def test_squash_and_calabash_targets_load():
-    t = removal.load_squash_target(TARGETS / "squash.csv")
+    t = targets.load_squash_target(TARGETS / "squash.csv")
     R = 16 * L / (2 * np.pi)
     assert t.joint_z == pytest.approx(130.0) and t.bulb.points[:, 0].max() / R == pytest.approx(1.95, abs=0.01)
     assert np.allclose(t.neck.points[0], 0.0) and t.neck_radius[-1] / R == pytest.approx(1.45, abs=1e-3)
@@ -204,7 +206,7 @@ def test_make_targets_reproduces_squash_and_calabash(tmp_path):
 def test_squash_target_refuses_bad_files(tmp_path, text, match):
     (tmp_path / "s.csv").write_text(text)
     with pytest.raises(TargetError, match=match):
-        removal.load_squash_target(tmp_path / "s.csv")
+        targets.load_squash_target(tmp_path / "s.csv")
 
 
 # --------------------------------------------------------------------------- the joint objective
@@ -213,7 +215,7 @@ def test_squash_target_refuses_bad_files(tmp_path, text, match):
 def test_joint_objective_reduces_to_the_two_separate_ones(tables, hoop):
     cells = load_cell_table(tables[0])
     ring = load_ring_table(tables[1], 0.5, 0.18)
-    t = removal.load_squash_target(TARGETS / "squash.csv")
+    t = targets.load_squash_target(TARGETS / "squash.csv")
     bulb = removal.StripAxisymmetricProblem(t.bulb, cells, 4, 16, L, [False, True, True, False], hoop, B)
     neck = PathProblem(t.neck, ring, 5, 16, L, cells)
     rng = np.random.default_rng(0)

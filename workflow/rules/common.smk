@@ -1,10 +1,12 @@
 # Shared helpers: config validation (first thing), output paths, the list of targets.
 import os
+from pathlib import Path
 
 from snakemake.utils import validate
 from kirigami.inputs import config as kconfig
 from kirigami.files import log_to
 from kirigami.pipeline import rules as kw
+from kirigami import plots as kplots
 
 # the package's checks first (every error, one line each, field and allowed range named),
 # then Snakemake's own validation against the same schema
@@ -51,3 +53,11 @@ def _column_spec(name):
 
 COLUMN_SPECS = {n: s for n in config["column"]["designs"] if (s := _column_spec(n)) is not None}
 COLUMN_DESIGNS = list(COLUMN_SPECS)
+
+
+PLOTS_DIR = Path(kplots.__file__).parent
+
+
+def plot_code(*names):
+    """The plot modules a figure rule draws with, as inputs: touching one reruns that figure (and nothing upstream)."""
+    return [str(PLOTS_DIR / f"{n}.py") for n in names]

@@ -56,69 +56,13 @@ import shapely
 from kirigami.design import inverse as kd
 from kirigami.design.inverse import AxisymmetricProblem, Design, DesignError, PathProblem, _Problem, optimise, polyline_distance
 from kirigami.geometry.sheet import Sheet
+from kirigami.geometry.strips import TOL, RemovalError, check_strip, strip_cells, strip_rect, strip_width
 from kirigami.files import write_csv, write_json
 from kirigami.models.strip import KPA, hoop_stretch
 from kirigami.inputs.tables import CellTable, file_digest, load_cell_table, load_ring_table
-from kirigami.inputs.targets import Target, TargetError, _check_path, _check_profile, load_target
+from kirigami.inputs.targets import SquashTarget, Target, TargetError, load_squash_target, load_target
 
 log = logging.getLogger("kirigami")
-
-STRIP_RULES = ("paper", "tip_to_tip")
-TOL = 1e-9
-
-
-class RemovalError(ValueError):
-    """An impossible removal (a strip wider than the cell, through the hinges, ...); the message says which."""
-
-
-# --------------------------------------------------------------------------- strips: geometry and Eq. 8
-
-
-def check_strip(two_w_e, L: float, delta1, b: float = 0.0, where: str = "") -> None:
-    """Refuse a strip of width ``2 w_e`` that cannot be cut out of a cell of width ``L``.
-
-    Allowed: ``0 < 2 w_e <= L/2 - 2 delta1`` (from one column of ``delta1`` hinges to the next, never through
-    them), which also keeps it narrower than the cell.
-    """
-    at = f" ({where})" if where else ""
-    w = np.asarray(two_w_e, dtype=float)
-    d = np.broadcast_to(np.asarray(delta1, dtype=float), w.shape)
-    if np.any(~np.isfinite(w)) or np.any(w <= 0):
-        raise RemovalError(f"removed strip width 2 w_e = {two_w_e} mm{at} must be > 0 and finite")
-    if np.any(w >= L):
-        raise RemovalError(f"removed strip width 2 w_e = {two_w_e} mm{at} is not narrower than the cell "
-                           f"(L = {L:g} mm): it would cut the row apart")
-    lim = L / 2 - 2 * d
-    if np.any(w > lim + TOL):
-        k = int(np.flatnonzero(w > lim + TOL)[0]) if w.ndim else 0
-        raise RemovalError(f"removed strip width 2 w_e = {float(w.flat[k]):.4g} mm{at} is wider than the space "
-                           f"between the cell's hinge columns, L/2 - 2 delta1 = {float(lim.flat[k]):.4g} mm "
-                           f"(delta1 = {float(d.flat[k]):.4g} mm): it would cut through the delta1 hinges")
-
-
-def strip_width(delta1, L: float, b: float, rule: str = "paper"):
-    """Per-row strip width ``2 w_e``: ``L/2 - 2 delta1`` (``paper``) or ``L/2 - 2 delta1 - b`` (``tip_to_tip``)."""
-    if rule not in STRIP_RULES:
-        raise RemovalError(f"strip rule {rule!r} is not one of {', '.join(STRIP_RULES)}")
-    d = np.asarray(delta1, dtype=float)
-    w = L / 2 - 2 * d - (b if rule == "tip_to_tip" else 0.0)
-    check_strip(w, L, d, b)
-    return w
-
-
-def strip_rect(cell: int, y0: float, H: float, L: float, two_w_e: float, delta1: float, b: float = 0.0):
-    """The strip cut out of cell ``cell`` of a row ``[y0, y0 + H]``: ``(x0, y0, x1, y1)``, centred at ``x = L/4``."""
-    check_strip(two_w_e, L, delta1, b, where=f"cell {cell}")
-    xc = cell * L + L / 4
-    return (xc - two_w_e / 2, y0, xc + two_w_e / 2, y0 + H)
-
-
-def strip_cells(n_phi: int) -> list[int]:
-    """Cells of a strip row that carry a strip: every second one (``0, 2, ...``), ``w_e`` per cell on average."""
-    if n_phi % 2:
-        raise RemovalError(f"n_phi = {n_phi}: strips in every second cell need an even number of cells around")
-    return list(range(0, n_phi, 2))
-
 
 @dataclass(frozen=True)
 class StripHoop:
@@ -242,97 +186,6 @@ def strip_design(name: str, target: Target, cells: CellTable, n_rows: int, n_phi
         flags = new
         history.append(flags.tolist())
     return first, improved, history
-
-
-# --------------------------------------------------------------------------- the squash target
-
-
-@dataclass(frozen=True)
-class SquashTarget:
-    """Bulb profile (``r, z`` from 0), neck centre line in its own frame (from ``(0, 0)``), its radii, the joint."""
-
-    bulb: Target
-    neck: Target
-    neck_radius: np.ndarray
-    joint_z: float
-    source: str = ""
-
-    @property
-    def neck_in_frame(self) -> np.ndarray:
-        """The neck's centre line in the balloon's frame (starting at the bulb's top, ``(0, joint_z)``)."""
-        return self.neck.points + [0.0, self.joint_z]
-
-
-SQUASH_COLUMNS = ("part", "x", "z", "r")
-
-
-def load_squash_target(path: str | Path) -> SquashTarget:
-    """Read ``squash.csv``: columns ``part,x,z,r``; ``part`` is ``bulb`` (lines first) then ``neck``.
-
-    Bulb lines: ``x = 0`` and the profile ``(r, z)`` (rules of an axisymmetric target); neck lines: the
-    centre line ``(x, z)`` in the same frame, starting at the bulb's top centre ``(0, z_top)``, no repeated
-    points (rules of a path target), and ``r > 0`` the tube radius wanted there.
-    """
-    path = Path(path)
-
-    def fail(line, msg):
-        raise TargetError(f"squash target {path}" + (f", line {line}" if line else "") + f": {msg}")
-
-    if not path.is_file():
-        fail(None, "does not exist (or is not a file)")
-    header, rows = None, {"bulb": [], "neck": []}
-    order: list[str] = []
-    for n, raw in enumerate(path.read_text().splitlines(), start=1):
-        line = raw.strip()
-        if not line or line.startswith("#"):
-            continue
-        f = [s.strip() for s in line.split(",")]
-        if header is None:
-            header = [s.lower() for s in f]
-            if tuple(header) != SQUASH_COLUMNS:
-                fail(n, f"header {', '.join(f)} must be exactly {','.join(SQUASH_COLUMNS)}")
-            continue
-        if len(f) != 4:
-            fail(n, f"expected 4 comma-separated values (part, x, z, r), got {len(f)}")
-        part = f[0].lower()
-        if part not in rows:
-            fail(n, f"part = {f[0]!r} is not 'bulb' or 'neck'")
-        if not order or order[-1] != part:
-            if part in order:
-                fail(n, f"the {part} lines must be consecutive")
-            order.append(part)
-        try:
-            v = [float(s) for s in f[1:]]
-        except ValueError:
-            fail(n, f"x, z, r = {', '.join(f[1:])} are not all numbers")
-        if not all(math.isfinite(x) for x in v):
-            fail(n, "x, z, r must be finite")
-        if not v[2] > 0:
-            fail(n, f"r = {v[2]:g} must be > 0")
-        rows[part].append((n, v))
-    if header is None:
-        fail(None, f"is empty: it needs the header {','.join(SQUASH_COLUMNS)}")
-    if order != ["bulb", "neck"]:
-        fail(None, f"needs bulb lines followed by neck lines (found parts in the order {order})")
-    for part in order:
-        if len(rows[part]) < 2:
-            fail(rows[part][0][0], f"the {part} needs at least 2 points")
-    bl = [n for n, _ in rows["bulb"]]
-    bv = np.array([v for _, v in rows["bulb"]])
-    for k, (n, v) in enumerate(rows["bulb"]):
-        if v[0] != 0:
-            fail(n, f"a bulb line has x = {v[0]:g}; the bulb is axisymmetric about x = 0")
-    bulb_pts = bv[:, [2, 1]]
-    _check_profile(path, bl, bulb_pts)
-    z_top = float(bulb_pts[-1, 1])
-    nl = [n for n, _ in rows["neck"]]
-    nv = np.array([v for _, v in rows["neck"]])
-    if not np.allclose(nv[0, :2], [0.0, z_top], atol=1e-6):
-        fail(nl[0], f"the neck must start at the bulb's top centre (0, {z_top:g}), not ({nv[0, 0]:g}, {nv[0, 1]:g})")
-    neck_pts = nv[:, :2] - [0.0, z_top]
-    _check_path(path, nl, neck_pts)
-    return SquashTarget(Target("axisymmetric", bulb_pts, str(path)), Target("path", neck_pts, str(path)),
-                        nv[:, 2].copy(), z_top, str(path))
 
 
 # --------------------------------------------------------------------------- the neck: removed cells

@@ -47,6 +47,25 @@ class SheetMesh:
         return mask
 
 
+@dataclass(frozen=True)
+class MeshSizes:
+    """Element sizes (mm) of the config's ``mesh`` section, scaled by ``factor`` (mesh convergence, the column)."""
+
+    size_slit: float
+    size_panel: float
+    size_hinge: float
+
+    @classmethod
+    def from_config(cls, mesh: dict, factor: float = 1.0) -> "MeshSizes":
+        """``factor x (size_slit_mm, size_panel_mm, size_hinge_mm)`` of the ``mesh`` section."""
+        return cls(size_slit=factor * mesh["size_slit_mm"], size_panel=factor * mesh["size_panel_mm"],
+                   size_hinge=factor * mesh["size_hinge_mm"])
+
+    def as_kwargs(self) -> dict[str, float]:
+        """The keyword arguments of :func:`mesh_sheet`."""
+        return {"size_slit": self.size_slit, "size_panel": self.size_panel, "size_hinge": self.size_hinge}
+
+
 def mesh_sheet(
     sheet: Sheet,
     size_slit: float,

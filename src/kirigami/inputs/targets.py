@@ -119,13 +119,13 @@ def load_target(path: str | Path, kind: str) -> Target:
     lines = [n for n, _ in rows]
     pts = np.array([v for _, v in rows], dtype=float)
     if kind == "axisymmetric":
-        _check_profile(path, lines, pts)
+        check_profile_points(path, lines, pts)
     else:
-        _check_path(path, lines, pts)
+        check_path_points(path, lines, pts)
     return Target(kind, pts, str(path))
 
 
-def _check_profile(path: Path, lines: list[int], pts: np.ndarray) -> None:
+def check_profile_points(path: Path, lines: list[int], pts: np.ndarray) -> None:
     r, z = pts.T
     for k in range(len(r)):
         if r[k] <= 0:
@@ -138,7 +138,7 @@ def _check_profile(path: Path, lines: list[int], pts: np.ndarray) -> None:
                   "an axisymmetric profile must be a function r(z) with z strictly increasing")
 
 
-def _check_path(path: Path, lines: list[int], pts: np.ndarray) -> None:
+def check_path_points(path: Path, lines: list[int], pts: np.ndarray) -> None:
     if not np.allclose(pts[0], 0.0, atol=1e-9):
         _fail(path, lines[0], f"the path must start at (x, z) = (0, 0), the balloon's base, not ({pts[0, 0]:g}, {pts[0, 1]:g})")
     seg = np.hypot(*np.diff(pts, axis=0).T)
@@ -193,3 +193,115 @@ def check_reach(target: Target, *, radius: tuple[float, float] | None = None,
                             f"{_range(lo, hi)}; the design will miss it by at least {min(abs(value - lo), abs(value - hi)):.3g} "
                             "mm (the size term of the objective): change the number of rows or scale the target")
     return warnings
+
+
+@dataclass(frozen=True)
+class SquashTarget:
+    """Bulb profile (``r, z`` from 0), neck centre line in its own frame (from ``(0, 0)``), its radii, the joint."""
+
+    bulb: Target
+    neck: Target
+    neck_radius: np.ndarray
+    joint_z: float
+    source: str = ""
+
+    @property
+    def neck_in_frame(self) -> np.ndarray:
+        """The neck's centre line in the balloon's frame (starting at the bulb's top, ``(0, joint_z)``)."""
+        return self.neck.points + [0.0, self.joint_z]
+
+
+SQUASH_COLUMNS = ("part", "x", "z", "r")
+
+
+def load_squash_target(path: str | Path) -> SquashTarget:
+    """Read ``squash.csv``: columns ``part,x,z,r``; ``part`` is ``bulb`` (lines first) then ``neck``.
+
+    Bulb lines: ``x = 0`` and the profile ``(r, z)`` (rules of an axisymmetric target); neck lines: the
+    centre line ``(x, z)`` in the same frame, starting at the bulb's top centre ``(0, z_top)``, no repeated
+    points (rules of a path target), and ``r > 0`` the tube radius wanted there.
+    """
+    path = Path(path)
+
+    def fail(line, msg):
+        raise TargetError(f"squash target {path}" + (f", line {line}" if line else "") + f": {msg}")
+
+    if not path.is_file():
+        fail(None, "does not exist (or is not a file)")
+    header, rows = None, {"bulb": [], "neck": []}
+    order: list[str] = []
+    for n, raw in enumerate(path.read_text().splitlines(), start=1):
+        line = raw.strip()
+        if not line or line.startswith("#"):
+            continue
+        f = [s.strip() for s in line.split(",")]
+        if header is None:
+            header = [s.lower() for s in f]
+            if tuple(header) != SQUASH_COLUMNS:
+                fail(n, f"header {', '.join(f)} must be exactly {','.join(SQUASH_COLUMNS)}")
+            continue
+        if len(f) != 4:
+            fail(n, f"expected 4 comma-separated values (part, x, z, r), got {len(f)}")
+        part = f[0].lower()
+        if part not in rows:
+            fail(n, f"part = {f[0]!r} is not 'bulb' or 'neck'")
+        if not order or order[-1] != part:
+            if part in order:
+                fail(n, f"the {part} lines must be consecutive")
+            order.append(part)
+        try:
+            v = [float(s) for s in f[1:]]
+        except ValueError:
+            fail(n, f"x, z, r = {', '.join(f[1:])} are not all numbers")
+        if not all(math.isfinite(x) for x in v):
+            fail(n, "x, z, r must be finite")
+        if not v[2] > 0:
+            fail(n, f"r = {v[2]:g} must be > 0")
+        rows[part].append((n, v))
+    if header is None:
+        fail(None, f"is empty: it needs the header {','.join(SQUASH_COLUMNS)}")
+    if order != ["bulb", "neck"]:
+        fail(None, f"needs bulb lines followed by neck lines (found parts in the order {order})")
+    for part in order:
+        if len(rows[part]) < 2:
+            fail(rows[part][0][0], f"the {part} needs at least 2 points")
+    bl = [n for n, _ in rows["bulb"]]
+    bv = np.array([v for _, v in rows["bulb"]])
+    for k, (n, v) in enumerate(rows["bulb"]):
+        if v[0] != 0:
+            fail(n, f"a bulb line has x = {v[0]:g}; the bulb is axisymmetric about x = 0")
+    bulb_pts = bv[:, [2, 1]]
+    check_profile_points(path, bl, bulb_pts)
+    z_top = float(bulb_pts[-1, 1])
+    nl = [n for n, _ in rows["neck"]]
+    nv = np.array([v for _, v in rows["neck"]])
+    if not np.allclose(nv[0, :2], [0.0, z_top], atol=1e-6):
+        fail(nl[0], f"the neck must start at the bulb's top centre (0, {z_top:g}), not ({nv[0, 0]:g}, {nv[0, 1]:g})")
+    neck_pts = nv[:, :2] - [0.0, z_top]
+    check_path_points(path, nl, neck_pts)
+    return SquashTarget(Target("axisymmetric", bulb_pts, str(path)), Target("path", neck_pts, str(path)),
+                        nv[:, 2].copy(), z_top, str(path))
+
+
+def load_design_target(path: str | Path, kind: str = "") -> Target | list[Target] | None:
+    """The target of a design, for drawing: read as ``kind`` when it names a target kind, else as whichever
+    kind reads; a two-part squash target as ``[bulb, neck]`` (the neck in the balloon's frame).  ``None``
+    when nothing reads."""
+    for k in [k for k in KINDS if kind.startswith(k)] or list(KINDS):
+        try:
+            return load_target(path, k)
+        except TargetError:
+            continue
+    try:
+        squash = load_squash_target(path)
+    except TargetError:
+        return None
+    return [squash.bulb, Target("path", squash.neck_in_frame, str(path))]
+
+
+def profile_points(path: str | Path) -> np.ndarray:
+    """``(r, z)`` points of an axisymmetric target, or of a squash target's bulb."""
+    try:
+        return load_target(path, "axisymmetric").points
+    except TargetError:
+        return load_squash_target(path).bulb.points

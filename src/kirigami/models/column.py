@@ -98,7 +98,8 @@ from kirigami.geometry import sheet as geometry
 from kirigami.fem import linsolve
 from kirigami.files import atomic_path, write_csv, write_json
 from kirigami.fem.newton import NewtonSettings, solve_path
-from kirigami.models.sheet import Materials, write_sheet_vtu
+from kirigami.fem.vtu import write_sheet_vtu
+from kirigami.models.sheet import Materials
 
 log = logging.getLogger("kirigami")
 

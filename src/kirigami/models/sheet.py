@@ -22,10 +22,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Callable
 
-import meshio
 import numpy as np
 
 from kirigami.fem import assembly as fem
+from kirigami.fem.vtu import write_sheet_vtu
 from kirigami.fem.materials import GentMembrane, InterfaceLaw, NeoHookePlaneStress
 
 
@@ -211,17 +211,3 @@ class SheetProblem:
 def _no_external(m: np.ndarray, load: float):
     """No load: a strain-driven problem's external potential."""
     return 0.0, np.zeros_like(m), np.zeros((m.size, m.size))
-
-
-def write_sheet_vtu(mesh, vertex_fields: dict[str, np.ndarray], path) -> None:
-    """A sheet's reference mesh as VTU, atomically: vertex fields (2-vectors padded to 3, or scalars)
-    and the cell field ``plastic`` (1 on the plastic, 0 on slits and removed regions)."""
-    from kirigami.files import atomic_path
-
-    region = np.zeros(mesh.t.shape[1], dtype=np.int32)
-    region[np.asarray(mesh.subdomains["plastic"])] = 1
-    pts = np.c_[mesh.p.T, np.zeros(mesh.p.shape[1])]
-    point_data = {k: (np.c_[v, np.zeros(len(v))] if v.ndim == 2 else v) for k, v in vertex_fields.items()}
-    with atomic_path(path) as tmp:
-        meshio.write(str(tmp), meshio.Mesh(pts, [("triangle", mesh.t.T)], point_data=point_data,
-                                           cell_data={"plastic": [region]}), file_format="vtu")

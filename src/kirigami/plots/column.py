@@ -20,18 +20,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from kirigami.inputs.targets import profile_points  # noqa: E402
 from kirigami.plots import save  # noqa: E402
-
-
-def target_profile(path) -> np.ndarray:
-    """``(r, z)`` points of an axisymmetric target, or of a squash target's bulb."""
-    from kirigami.design.removal import load_squash_target
-    from kirigami.inputs.targets import TargetError, load_target
-
-    try:
-        return load_target(path, "axisymmetric").points
-    except TargetError:
-        return load_squash_target(path).bulb.points
 
 
 def plot_superposition(names, check_csvs, check_jsons, targets, png, pdf=None) -> None:
@@ -45,7 +35,7 @@ def plot_superposition(names, check_csvs, check_jsons, targets, png, pdf=None) -
         with open(check_jsons[k]) as f:
             summ = json.load(f)
         tgt = targets[k]
-        pts = target_profile(tgt) if isinstance(tgt, (str, Path)) else np.asarray(tgt)
+        pts = profile_points(tgt) if isinstance(tgt, (str, Path)) else np.asarray(tgt)
         ax, ax_d = axes[0, k], axes[1, k]
         prof = summ["profile"]
         r_sup = np.r_[frame.r_sup_mm.iloc[0], frame.r_sup_mm, frame.r_sup_mm.iloc[-1]]

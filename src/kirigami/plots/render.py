@@ -38,6 +38,7 @@ if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
 import pyvista as pv  # noqa: E402
 
 from kirigami.files import atomic_path  # noqa: E402
+from kirigami.inputs.targets import load_design_target  # noqa: E402
 
 SVG_NS = "{http://www.w3.org/2000/svg}"
 WINDOW = (2400, 1500)             # pixels of the PNG
@@ -273,35 +274,6 @@ def nonblank_fraction(img, background=(255, 255, 255), tol: int = 8) -> float:
     return float((np.abs(a - np.asarray(background)).max(axis=-1) > tol).mean())
 
 
-def load_any_target(path, kind: str = ""):
-    """The target of a design for drawing: the summary's ``kind`` when it is one of the target kinds,
-    else whichever kind reads; a two-part squash target (``part, x, z, r``: an axisymmetric bulb and a
-    neck path) as a list of both.  ``None`` when none reads."""
-    import pandas as pd
-
-    from kirigami.inputs.targets import KINDS, Target, TargetError, load_target
-
-    kinds = [k for k in KINDS if kind.startswith(k)] or list(KINDS)
-    for k in kinds:
-        try:
-            return load_target(path, k)
-        except TargetError:
-            continue
-    try:
-        t = pd.read_csv(path, comment="#")
-    except (OSError, ValueError):
-        return None
-    if not {"part", "x", "z", "r"} <= set(t.columns):
-        return None
-    bulb, neck = t[t.part == "bulb"], t[t.part == "neck"]
-    parts = []
-    if len(bulb) > 1:
-        parts.append(Target("axisymmetric", bulb[["r", "z"]].to_numpy(float), str(path)))
-    if len(neck) > 1:
-        parts.append(Target("path", neck[["x", "z"]].to_numpy(float), str(path)))
-    return parts or None
-
-
 def render_named(name: str, design_dir, png_path, L: float) -> np.ndarray:
     """Render the design in ``design_dir`` (``shape.vtp``, ``cut_pattern.svg``, ``summary.json``, and
     ``design.csv`` for a centre line), its target taken from the summary when it names one."""
@@ -312,7 +284,7 @@ def render_named(name: str, design_dir, png_path, L: float) -> np.ndarray:
     if (design_dir / "summary.json").is_file():
         summ = json.loads((design_dir / "summary.json").read_text())
     tpath = (summ.get("target") or {}).get("path")
-    target = load_any_target(tpath, summ.get("kind", "")) if tpath and Path(tpath).is_file() else None
+    target = load_design_target(tpath, summ.get("kind", "")) if tpath and Path(tpath).is_file() else None
     centre = None
     rows_csv = design_dir / "design.csv"
     if rows_csv.is_file():

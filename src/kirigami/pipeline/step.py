@@ -1,0 +1,48 @@
+"""What every pipeline step shares: the call from a rule's ``script:``, sweep records, saving a figure.
+
+A rule's ``script:`` is one file of ``workflow/scripts/`` that hands Snakemake's ``snakemake`` object to
+:func:`run` with the stage module of this package; :func:`run` calls the module's function named after
+the rule, with the rule's log receiving the progress lines.  A ``script:`` job runs in a plain Python
+process, so a job does not re-parse the workflow (a ``run:`` job would spawn Snakemake again).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from types import ModuleType
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+from kirigami.files import atomic_path, log_to  # noqa: E402
+
+
+def run(stage: ModuleType, smk) -> None:
+    """Call ``stage.<rule name>(smk)`` with the rule's first log file as the log."""
+    step = getattr(stage, smk.rule)
+    with log_to(smk.log[0] if smk.log else None):
+        step(smk)
+
+
+def records(paths) -> list[dict]:
+    """The JSON records of a sweep's points; a corrupted file is named."""
+    out = []
+    for p in paths:
+        try:
+            out.append(json.loads(Path(p).read_text()))
+        except json.JSONDecodeError as e:
+            raise ValueError(f"{p} is not valid JSON ({e}); delete it and rerun to recompute that point") from None
+    return out
+
+
+def save_figure(fig, png, pdf=None) -> None:
+    """Write ``fig`` to ``png`` (and ``pdf``), 200 dpi, each atomically; close it."""
+    for path in (png, pdf):
+        if path is None:
+            continue
+        with atomic_path(path) as tmp:
+            fig.savefig(tmp, dpi=200, bbox_inches="tight", format=Path(path).suffix.lstrip("."))
+    plt.close(fig)
