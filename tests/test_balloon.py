@@ -1,14 +1,18 @@
 """The Fig. 1e-g balloons and the non-planar centre line (kirigami.balloon), on the fixture tables."""
 
 import json
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
+import pyvista as pv
 
 from design_tables import fast_config, fixture_cell_strains, fixture_ring, write_cell_table, write_ring_table
 from kirigami.design import balloons as balloon
-from kirigami.design import inverse as design
+from kirigami.design.balloons import BalloonSettings
+from kirigami.design.forward import path_rows
 from kirigami.inputs.tables import load_cell_table, load_ring_table
+from kirigami.pipeline import render as stage
 
 CASES = {"fig1e": {"stiff": False, "figure": "Fig. 1e"},
          "fig1f": {"stiff": True, "first_column": 0, "columns_per_row": 0.0, "figure": "Fig. 1f"},
@@ -40,7 +44,7 @@ def test_planar_frames_reproduce_eqs_5_6():
     rng = np.random.default_rng(0)
     h, beta = rng.uniform(5, 7, 30), rng.uniform(-0.12, 0.12, 30)
     p, F = balloon.frame_path(h, np.abs(beta), np.where(beta < 0, np.pi, 0.0))
-    x, z, theta = design.path_rows(h, beta)
+    x, z, theta = path_rows(h, beta)
     assert np.allclose(p[1:, 0], x, atol=1e-12) and np.allclose(p[1:, 2], z, atol=1e-12)
     assert np.allclose(p[:, 1], 0.0, atol=1e-12)
     # the end frame's axis is at the summed turning angle
@@ -73,9 +77,10 @@ def test_the_three_balloons(cfg, tables):
     ez_r, dth = (np.interp(0.03, ring.delta1_over_L, v) for v in (ring.eps_z, ring.dtheta))
     assert np.isclose(ez_c, fixture_cell_strains(0.5, 0.03)[0], rtol=0.05)
     assert np.isclose(dth, fixture_ring(0.03)[1], rtol=0.05)
-    e = balloon.build_balloon("fig1e", CASES["fig1e"], cfg, cells, ring)
-    f = balloon.build_balloon("fig1f", CASES["fig1f"], cfg, cells, ring)
-    g = balloon.build_balloon("fig1g", CASES["fig1g"], cfg, cells, ring)
+    settings = BalloonSettings.from_config(cfg)
+    e = balloon.build_balloon("fig1e", CASES["fig1e"], settings, cells, ring)
+    f = balloon.build_balloon("fig1f", CASES["fig1f"], settings, cells, ring)
+    g = balloon.build_balloon("fig1g", CASES["fig1g"], settings, cells, ring)
     # (e) straight, the cell's strains
     assert np.allclose(e.p[:, :2], 0) and np.isclose(e.measures()["length_mm"], 20 * H * (1 + ez_c), rtol=1e-3)
     assert np.isclose(e.measures()["lam_phi"], 1 + ep_c, rtol=1e-3)
@@ -88,27 +93,32 @@ def test_the_three_balloons(cfg, tables):
     assert np.isclose(mg["total_turning_rad"], mf["total_turning_rad"])
     assert mg["out_of_plane_mm"] > 1.0 and mg["bending_angle_rad"] < mf["bending_angle_rad"]
     # the sheet: one stiff cell per row, in the right column
-    s = g.sheet(cfg["geometry"])
+    s = g.sheet(settings.geometry)
     stiff = np.isclose(s.delta1, 0.18 * 12.0)
     assert stiff.sum(axis=1).tolist() == [1] * 20 and (np.argmax(stiff, axis=1) == g.columns).all()
 
 
 def test_run_balloon_writes_its_files(cfg, tables, tmp_path):
-    cells, ring, _, _ = tables
-    b = balloon.run_balloon("fig1g", cfg, cells, ring, tmp_path / "fig1g")
+    cell_path, ring_path, cells, ring = tables
+    out = tmp_path / "fig1g"
+    smk = SimpleNamespace(wildcards=SimpleNamespace(name="fig1g"), params=SimpleNamespace(cfg=cfg),
+                          input=SimpleNamespace(cell_table=cell_path, ring_table=ring_path),
+                          output=SimpleNamespace(design=out / "design.csv", summary=out / "summary.json",
+                                                 pattern=out / "cut_pattern.svg", shape=out / "shape.vtp"))
+    stage.balloon(smk)
+    b = balloon.build_balloon("fig1g", CASES["fig1g"], BalloonSettings.from_config(cfg), cells, ring)
     for f in ("design.csv", "summary.json", "cut_pattern.svg", "shape.vtp"):
-        assert (tmp_path / "fig1g" / f).is_file()
-    summ = json.loads((tmp_path / "fig1g" / "summary.json").read_text())
+        assert (out / f).is_file()
+    summ = json.loads((out / "summary.json").read_text())
     assert summ["kind"] == "balloon" and summ["stiff_columns"] == b.columns.tolist()
     assert summ["tables"]["ring"]["sha256"] and summ["measures"]["out_of_plane_mm"] > 0
-    import pyvista as pv
-
     mesh = pv.read(tmp_path / "fig1g" / "shape.vtp")
     assert mesh.n_points == 21 * 48 and np.isclose(mesh.bounds[5], b.p[:, 2].max(), rtol=0.2)
 
 
 def test_outside_the_ring_table_is_refused(cfg, tables, tmp_path):
     _, _, cells, ring = tables
+    cfg = BalloonSettings.from_config(cfg)
     short = load_ring_table(write_ring_table(tmp_path / "short.csv", failed=[0.02]), 0.5, 0.18)
     with pytest.raises(balloon.BalloonError, match="outside the ring table"):
         balloon.build_balloon("x", CASES["fig1f"], cfg, cells, short)

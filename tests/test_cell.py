@@ -1,21 +1,25 @@
 """The cut cell on a coarse gmsh mesh: derivatives, periodicity, symmetry, the paper's trends."""
 
+import json
+from types import SimpleNamespace
+
+import meshio
 import numpy as np
 import pytest
+import yaml
 
 from kirigami.models import cell
 from kirigami.geometry import sheet as geometry
+from kirigami.geometry.mesh import load_mesh
 from kirigami.inputs.config import cell_params_mm
+from kirigami.pipeline import cells
 
 from coarse import coarse
+from conftest import ROOT
 
 
 @pytest.fixture(scope="module")
 def solved(request):
-    import yaml
-
-    from conftest import ROOT
-
     cfg = coarse(yaml.safe_load(open(ROOT / "config.yaml")))
     return cfg, {(H, d): cell.solve_cell(cfg, H, d) for H, d in [(0.5, 0.02), (0.5, 0.18), (2.0, 0.02)]}
 
@@ -108,3 +112,23 @@ def test_superlu_and_pardiso_give_the_same_cell(cfg):
         assert out[solver]["converged"] and out[solver]["linear_solver"] == solver
     for k in ("eps_phi", "eps_z"):
         assert out["superlu"][k] == pytest.approx(out["pardiso"][k], rel=1e-7, abs=1e-10)
+
+
+def test_the_field_rule_writes_the_record_and_the_displaced_mesh(cfg, tmp_path):
+    """The cell_mesh and cell_field rules: the mesh on disk, then the record (as cell_point's) and its VTU."""
+    cfg = coarse(cfg)
+    wildcards = SimpleNamespace(H="1.000", d="0.100")
+    mesh = tmp_path / "cell.npz"
+    cells.cell_mesh(SimpleNamespace(params=SimpleNamespace(cfg=cfg), wildcards=wildcards, output=[str(mesh)]))
+    out = SimpleNamespace(json=tmp_path / "cell.json", vtu=tmp_path / "cell.vtu")
+    cells.cell_field(SimpleNamespace(params=SimpleNamespace(cfg=cfg), wildcards=wildcards, input=[str(mesh)], output=out))
+    record = json.loads(out.json.read_text())
+    assert record["converged"] and record["H_over_L"] == 1.0 and record["interface_law"] == cfg["interface"]["law"]
+    vtu = meshio.read(out.vtu)
+    assert set(vtu.point_data) == {"u_plastic", "u_elastomer"}
+    assert vtu.cell_data["plastic"][0].sum() == np.count_nonzero(load_mesh(mesh).plastic)
+    # the elastomer's mean hoop displacement gradient is the record's strain: u_x(x = L) - u_x(x = 0) = eps_phi L
+    L = cfg["geometry"]["L_mm"]
+    x, u = vtu.points[:, 0], vtu.point_data["u_elastomer"][:, 0]
+    right, left = np.isclose(x, L), np.isclose(x, 0.0)
+    assert u[right].mean() - u[left].mean() == pytest.approx(record["eps_phi"] * L, rel=1e-6)

@@ -1,12 +1,15 @@
 """The column model (DESIGN.md section 8) on coarse meshes: volume term, identical rows, two different rows."""
 
 import numpy as np
+import pandas as pd
 import pytest
 import yaml
 
+from kirigami.checks.column import ColumnSettings, design_rows, summary_with_check
+from kirigami.fem.newton import NewtonSettings, solve_path
 from kirigami.models import cell
 from kirigami.models import column
-from kirigami.fem.newton import NewtonSettings, solve_path
+from kirigami.models.column_problem import ColumnProblem
 from kirigami.models.sheet import Materials
 
 from coarse import coarse
@@ -84,7 +87,7 @@ def identical(cfgc):
     sm = column.build_mesh(cfgc, sheet)
     for name, tie in (("field", False), ("tied", True)):
         p0 = column.column_problem(cfgc, sheet, N_PHI, sm)
-        prob = column.ColumnProblem(sm, sheet, Materials.from_config(cfgc), cfgc["load"]["Pbar_N_per_mm"], N_PHI,
+        prob = ColumnProblem(sm, sheet, Materials.from_config(cfgc), cfgc["load"]["Pbar_N_per_mm"], N_PHI,
                                     lam_groups=np.zeros(p0.n_lam) if tie else None)
         path = solve_path(prob, prob.z0, settings)
         out[name] = (path, prob.rows(path.z))
@@ -126,9 +129,30 @@ def test_two_different_rows_converge_and_keep_their_own_strains_away_from_the_ju
 def test_summary_carries_the_column_check_distances():
     design = {"name": "jar", "objective_mm": 0.1}
     check = {"column_check_max_mm": 3.3, "column_check_rms_mm": 2.5, "converged": True, "path": [{"x": 1}]}
-    out = column.summary_with_check(design, check)
+    out = summary_with_check(design, check)
     assert out["column_check_max_mm"] == 3.3 and out["column_check_rms_mm"] == 2.5
     assert out["objective_mm"] == 0.1 and out["column_check"]["converged"] is True
     assert "path" not in out["column_check"]
-    plain = column.summary_with_check(design, None)
+    plain = summary_with_check(design, None)
     assert plain["column_check"] is None and "column_check_max_mm" not in plain
+
+
+def test_column_settings_take_a_design_s_own_mesh_factor():
+    s = ColumnSettings.from_config({"designs": ["jar", "squash"], "row_ranges": {}, "mesh_factor": 1.0, "top": "flat",
+                                    "reference_cells": True, "load_steps": 8, "mesh_factors": {"squash": 2.0}})
+    assert s.mesh_factor_of("squash") == 2.0 and s.mesh_factor_of("jar") == 1.0
+    assert s.designs == ("jar", "squash") and s.load_steps == 8 and s.top == "flat"
+    assert ColumnSettings.from_config({}).mesh_factor_of("jar") == 1.0
+
+
+def test_design_rows_slice_counts_z_from_the_slice_base(tmp_path):
+    H, ez = np.array([10.0, 12.0, 8.0]), np.array([0.1, 0.05, 0.2])
+    frame = {"index": [2, 0, 1], "H_mm": H[[2, 0, 1]], "H_over_L": [1.0, 1.0, 1.0], "delta1_over_L": [0.1] * 3,
+             "eps_z": ez[[2, 0, 1]], "eps_phi": [0.1] * 3, "r_mm": [40.0] * 3, "z_mm": [30.0, 5.0, 20.0]}
+    path = tmp_path / "design.csv"
+    pd.DataFrame(frame).to_csv(path, index=False)
+    d = design_rows(path, rows=[1, 3])
+    assert d["index"].tolist() == [1, 2] and d.attrs["rows"] == [1, 3]
+    np.testing.assert_allclose(d["z_mm"], np.array([20.0, 30.0]) - H[0] * (1 + ez[0]))
+    with pytest.raises(ValueError, match="not inside"):
+        design_rows(path, rows=[2, 5])

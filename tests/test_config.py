@@ -7,7 +7,8 @@ import sys
 import pytest
 import yaml
 
-from kirigami.inputs.config import ConfigError, validate
+from kirigami.inputs.config import ConfigError, allowed, cell_params_mm, load, validate
+from kirigami.inputs.sections import Geometry, RingSettings
 
 from conftest import ROOT
 
@@ -44,7 +45,7 @@ BAD = [
     (("cell_grid", "H_over_L"), [0.5, 0.5004], "cell_grid.H_over_L[1]", "at most 3 decimals"),
     (("cell_grid", "delta1_over_L"), [], "cell_grid.delta1_over_L", "at least 1 item"),
     (("cell_grid", "fields_for"), [[0.6, 0.02]], "cell_grid.fields_for[0]", "H/L in cell_grid.H_over_L"),
-    (("geometry", "slit_width_mm"), 3.5, "cell_grid", "needs H >"),  # every grid cell's slits become impossible
+    (("geometry", "slit_width_mm"), 3.5, "geometry.slit_width_mm", "geometry.slit_width_mm < 2.64 mm"),  # slits impossible
     (("ring", "field_for"), 0.05, "ring.field_for", "one of 0.02, 0.04"),
     (("ring", "n_cells"), 1, "ring.n_cells", "an integer in [2, 64]"),
     (("ring", "delta1_over_L"), [0.04, 0.0401], "ring.delta1_over_L[1]", "at most 3 decimals"),
@@ -67,6 +68,7 @@ BAD = [
     (("designs", "optimisers", "de_popsize"), 1, "designs.optimisers.de_popsize", "[2, 1000]"),
     (("strip", "worked_example", "eps_z"), -0.9, "strip.worked_example.eps_z", "[-0.5, 5]"),
     (("strip", "worked_example", "eps_tot"), 5.0, "strip.worked_example.eps_tot", "(0.428, 3.59]"),
+    (("strip", "worked_example", "eps_tot"), 5.0, "strip.worked_example.eps_tot", "strip.worked_example.eps_phi_e"),
     (("strip", "Jm_sensitivity"), [0], "strip.Jm_sensitivity[0]", "(0, 1000]"),
     (("strip", "worked_example"), KeyError, "strip", "required keys worked_example, Jm_sensitivity"),
     (("k_sensitivity", "factors"), [1.0], "k_sensitivity.factors", "at least 2 items"),
@@ -75,6 +77,8 @@ BAD = [
     (("k_sensitivity", "laws"), ["glue"], "k_sensitivity.laws[0]", "one of linear, gent"),
     (("k_sensitivity", "cells"), [[0.5]], "k_sensitivity.cells[0]", "exactly 2 items"),
     (("k_sensitivity", "cells"), [[0.5, 0.3]], "k_sensitivity.cells[0][1]", "[0.02, 0.18]"),
+    (("k_sensitivity", "cells"), [[0.5, 0.0205]], "k_sensitivity.cells[0][1]", "at most 3 decimals"),
+    (("calibration", "H_over_L"), 1.0005, "calibration.H_over_L'", "at most 3 decimals"),
     (("mesh_convergence", "factors"), [1.0], "mesh_convergence.factors", "at least 2 items"),
     (("mesh_convergence", "factors"), [0.01, 1.0], "mesh_convergence.factors[0]", "[0.1, 10]"),
     (("mesh_convergence", "cells"), [], "mesh_convergence.cells", "at least 1 item"),
@@ -98,6 +102,43 @@ def test_bad_config_is_refused_naming_the_field_and_the_allowed_range(cfg, path,
     assert rule in msg, msg
 
 
+def test_a_wide_slit_is_refused_as_the_key_the_user_wrote(cfg):
+    """Issue 13: a 5 mm slit width is named as geometry.slit_width_mm (not as the cell's ``b`` or ``delta2``),
+    with the value, every key the condition involves and the bound on each that would make the cells feasible."""
+    with pytest.raises(ConfigError) as err:
+        validate(mutate(cfg, ("geometry", "slit_width_mm"), 5.0))
+    msg = str(err.value)
+    assert msg.startswith("config field 'geometry.slit_width_mm' = 5 mm"), msg
+    for key in ("geometry.delta2_over_L = 0.03", "cell_grid.H_over_L[0] = 0.5", "geometry.L_mm = 12 mm"):
+        assert key in msg, msg
+    assert "allowed" in msg and "geometry.slit_width_mm < 2.64 mm" in msg and "cell_grid.H_over_L[0] > 0.8933" in msg
+    assert "delta2 (" not in msg and "b (" not in msg, msg  # not the geometry layer's own parameter names
+
+
+def test_an_impossible_cell_names_its_own_keys(cfg):
+    """The horizontal slit of a grid column, and a reference cell outside the grid, each by their key."""
+    wide = mutate(mutate(cfg, ("geometry", "slit_width_mm"), 4.0), ("cell_grid", "H_over_L"), [2.0])
+    wide["cell_grid"]["fields_for"] = []
+    with pytest.raises(ConfigError) as err:
+        validate(wide)
+    msg = str(err.value)
+    assert "cell_grid.delta1_over_L[8] = 0.18" in msg and "horizontal slit" in msg, msg
+    assert "cell_grid.delta1_over_L[8] < 0.1667" in msg and "geometry.slit_width_mm < 2.64 mm" in msg, msg  # every cell: the rings of H/L 0.5
+    ref = mutate(mutate(cfg, ("geometry", "slit_width_mm"), 3.5), ("cell_grid", "H_over_L"), [1.0, 2.0])
+    ref["cell_grid"]["fields_for"] = [[2.0, 0.02]]
+    with pytest.raises(ConfigError) as err:
+        validate(ref)
+    msg = str(err.value)
+    assert "the k_sensitivity cell (H/L = 0.5, delta1/L = 0.02)" in msg and "k_sensitivity.cells[1][0] > 0.6433" in msg, msg
+
+
+def test_config_sections_as_typed_objects(cfg):
+    g = Geometry.from_config(cfg["geometry"])
+    assert g.cell_mm(0.5, 0.02) == cell_params_mm(cfg, 0.5, 0.02) == {
+        "L": 12.0, "H": 6.0, "delta1": 0.24, "delta2": 0.03 * 12.0, "b": 0.3}
+    assert RingSettings.from_config(cfg["ring"]).n_cells == cfg["ring"]["n_cells"]
+
+
 ISSUE_8_SECTIONS = {"out_dir", "geometry", "plastic", "elastomer", "interface", "load", "mesh", "mesh_convergence",
                     "solver", "cell_grid", "k_sensitivity", "calibration", "ring", "strip", "designs"}
 SCHEMA = yaml.safe_load(open(ROOT / "workflow" / "schemas" / "config.schema.yaml"))
@@ -119,8 +160,6 @@ def test_every_section_refuses_an_unknown_key(cfg, section):
 
 
 def test_allowed_text_of_schema_fragments():
-    from kirigami.inputs.config import allowed
-
     assert allowed({"type": "number", "exclusiveMinimum": 0, "maximum": 1}) == "a number in (0, 1]"
     assert allowed({"type": "integer", "minimum": 2}) == "an integer in [2, inf)"
     assert allowed({"enum": ["a", "b"]}) == "one of a, b"
@@ -129,8 +168,6 @@ def test_allowed_text_of_schema_fragments():
 
 
 def test_config_file_faults_are_refused(tmp_path):
-    from kirigami.inputs.config import load
-
     with pytest.raises(ConfigError, match="does not exist"):
         load(tmp_path / "none.yaml")
     (tmp_path / "bad.yaml").write_text("plastic: [1, 2\n")

@@ -15,9 +15,14 @@ from scipy.interpolate import RegularGridInterpolator
 from design_tables import (D_GRID, H_GRID, fast_config, fixture_cell_strains, fixture_ring, write_cell_table,
                            write_ring_table)
 from kirigami import cli
-from kirigami.design import inverse as design
-from kirigami.design.inverse import (PENALTY, AxisymmetricProblem, DesignError, PathProblem, axisymmetric_rows,
-                             optimise, path_rows, polyline_distance)
+from kirigami.design.forward import axisymmetric_rows, path_rows, polyline_distance
+from kirigami.design.optimisers import best_run, optimise
+from kirigami.design.problems import PENALTY, AxisymmetricProblem, DesignError, PathProblem
+from kirigami.design.resolution import ResolutionStudy, resolution_table
+from kirigami.pipeline.design import run_design
+from kirigami.pipeline.step import save_figure
+from kirigami.plots.design import plot_resolution
+from kirigami.inputs.targets import load_target
 from kirigami.inputs.tables import TableError, load_cell_table, load_ring_table
 from kirigami.inputs.targets import Target
 
@@ -179,7 +184,7 @@ def test_optimisers_recover_a_known_jar_within_bounds(cells):
     assert p.objective(p.encode(Hl, d)) < 1e-12
     runs = optimise(p, fast_config()["designs"]["optimisers"])
     assert set(runs) == {"nelder-mead", "lbfgsb-multistart", "differential-evolution"}
-    best = design.best_run(runs)
+    best = best_run(runs)
     assert best.objective < 1e-3
     assert best.objective <= runs["nelder-mead"].objective
     for r in runs.values():
@@ -194,7 +199,7 @@ def test_optimisers_recover_a_known_path_within_bounds(ring):
     p = PathProblem(_known_path(ring, beta), ring, 5, 8, L)
     assert p.objective(p.encode(beta)) < 1e-12
     runs = optimise(p, fast_config()["designs"]["optimisers"])
-    best = design.best_run(runs)
+    best = best_run(runs)
     assert best.objective < 1e-3
     np.testing.assert_allclose(p.decode(best.u), beta, atol=1e-3)  # the path fixes every turn
     for r in runs.values():
@@ -223,10 +228,10 @@ def test_rows_on_failed_points_are_penalised_and_avoided(tmp_path):
 def test_path_needs_the_ring_size(tables_dir):
     cfg = fast_config()
     with pytest.raises(DesignError, match="ring.n_cells = 8"):
-        design.run_design("h", ROOT / "resources/targets/hook.csv", "path", 5, 16, cfg, tables_dir / "x",
+        run_design("h", ROOT / "resources/targets/hook.csv", "path", 5, 16, cfg, tables_dir / "x",
                           tables_dir / "x" / "h", ring_table=tables_dir / "ring.csv")
     with pytest.raises(DesignError, match="at least one row"):
-        design.run_design("j", ROOT / "resources/targets/jar.csv", "axisymmetric", 0, 25, cfg, tables_dir / "x",
+        run_design("j", ROOT / "resources/targets/jar.csv", "axisymmetric", 0, 25, cfg, tables_dir / "x",
                           tables_dir / "x" / "j", cell_table=tables_dir / "cell_strains.csv")
 
 
@@ -255,7 +260,7 @@ def test_run_design_writes_every_output(tables_dir, tmp_path):
     cfg = fast_config()
     cfg["designs"]["optimisers"]["methods"] = ["nelder-mead", "lbfgsb-multistart"]
     out = tmp_path / "designs" / "jar"
-    design.run_design("jar", ROOT / "resources/targets/jar.csv", "axisymmetric", 4, 25, cfg, out,
+    run_design("jar", ROOT / "resources/targets/jar.csv", "axisymmetric", 4, 25, cfg, out,
                       tmp_path / "figures" / "jar", cell_table=tables_dir / "cell_strains.csv")
     rows, s = _check_outputs(out, tmp_path / "figures" / "jar", "axisymmetric", 4, 25)
     assert s["P_kPa"] == pytest.approx(6.4, abs=0.05)
@@ -267,10 +272,13 @@ def test_resolution_study(tables_dir, tmp_path):
     cfg["designs"]["jar"] = {"target": "resources/targets/jar.csv", "kind": "axisymmetric", "rows": 10, "n_phi": 25}
     cfg["designs"]["resolution"] = {"design": "jar", "n_z": [3, 6], "n_phi": [15, 25],
                                     "methods": ["lbfgsb-multistart"], "lbfgsb_starts": 1}
-    frame = design.resolution_study(ROOT / "resources/targets/jar.csv", tables_dir / "cell_strains.csv", cfg,
-                                    tmp_path / "res.csv", tmp_path / "res")
+    study = ResolutionStudy.from_config(cfg["designs"], cfg["geometry"])
+    frame = resolution_table(study, load_target(ROOT / "resources/targets/jar.csv", "axisymmetric"),
+                             load_cell_table(tables_dir / "cell_strains.csv"))
+    frame.to_csv(tmp_path / "res.csv", index=False)
     got = pd.read_csv(tmp_path / "res.csv")
     assert len(got) == 4 and {"n_z", "n_phi", "objective_mm", "mean_distance_over_R"} <= set(got.columns)
+    save_figure(plot_resolution(got), tmp_path / "res.png")
     assert (tmp_path / "res.png").is_file()
     # the target is kept in units of R: scaled by R(n_phi) / R(25)
     assert got.loc[got.n_phi == 15, "target_scale"].iloc[0] == pytest.approx(15 / 25)

@@ -18,8 +18,10 @@ import numpy as np
 import pytest
 import yaml
 
-from kirigami.models import cell
+from kirigami.files import write_csv
 from kirigami.geometry.mesh import load_mesh, save_mesh
+from kirigami.models import cell
+from kirigami.pipeline.cells import write_solved
 
 ROOT = Path(__file__).resolve().parents[1]
 TINY_MESH = {"order": 1, "size_slit_mm": 0.3, "size_panel_mm": 4.0, "size_hinge_mm": 0.3}
@@ -40,8 +42,10 @@ def sweep(cfg: dict, out: Path) -> list[dict]:
     for H, d in POINTS:
         tag = f"H{H:.3f}_d{d:.3f}"
         save_mesh(out / f"{tag}.npz", cell.build_mesh(cfg, H, d))
-        records.append(cell.run_point(cfg, H, d, out / f"{tag}.npz", out / f"{tag}.json"))
-    cell.gather_table(records, out / "cell_strains.csv")
+        solved = cell.point_state(cfg, H, d, load_mesh(out / f"{tag}.npz"))
+        write_solved(solved, out / f"{tag}.json")
+        records.append(solved.record)
+    write_csv(out / "cell_strains.csv", cell.gather_table(records))
     return records
 
 

@@ -9,7 +9,10 @@ import numpy as np
 import pytest
 
 from design_tables import write_ring_table
-from kirigami.design.inverse import Design, PathProblem, Run
+from kirigami.design.designs import Design
+from kirigami.design.optimisers import Run
+from kirigami.design.problems import PathProblem
+from kirigami.inputs.sections import Geometry
 from kirigami.geometry.sheet import Sheet, Slit, sheet_slits
 from kirigami.geometry.cut_file import slot_path, write_svg
 from kirigami.inputs.tables import load_ring_table
@@ -81,7 +84,7 @@ def test_path_design_sheet_has_its_stiff_cells(tmp_path):
     beta = np.array([0.1, -0.05, 0.02, -0.12])
     u = prob.encode(beta)
     des = Design("h", prob, {"x": Run("x", u, prob.objective(u), 1, 1, 0.0)})
-    sheet = des.sheet(GEOMETRY, 0.18)
+    sheet = des.sheet(Geometry.from_config(GEOMETRY), 0.18)
     assert sheet.n_rows == 4 and sheet.n_cols == 8
     np.testing.assert_allclose(sheet.H, 6.0)
     cols = des.stiff_columns()

@@ -1,13 +1,19 @@
 """The SLURM profile parses and a dry run with it plans the sweep (no sbatch needed)."""
 
+import json
 import os
 import shutil
 import subprocess
 import sys
 from pathlib import Path
+from types import SimpleNamespace as NS
 
 import pytest
 import yaml
+from snakemake.io import regex_from_filepattern
+
+from kirigami.pipeline import render
+from kirigami.pipeline.step import run
 
 ROOT = Path(__file__).resolve().parents[1]
 PROFILE = ROOT / "profiles" / "slurm" / "config.yaml"
@@ -21,13 +27,43 @@ def test_profile_parses():
     assert {"mem_mb", "runtime"} <= set(prof["default-resources"])
 
 
+# Snakemake's own parse of the workflow (its API), in a child process: the Snakefile's top level (the config
+# checks, the thread variables) stays out of the test process.  Prints {rule: {norun, resources}}.
+PARSE_RULES = """
+import json
+from pathlib import Path
+
+from snakemake.api import SnakemakeApi
+from snakemake.settings.types import OutputSettings, ResourceSettings
+
+with SnakemakeApi(OutputSettings()) as api:
+    workflow = api.workflow(resource_settings=ResourceSettings(), snakefile=Path("Snakefile"),
+                            workdir=Path("."))._workflow
+    rules = {r.name: {"norun": r.norun,  # a resource given as a function of the attempt counts as given
+                      "resources": {k: ("function" if v.is_evaluable() else v.value) for k, v in r.resources.items()
+                                    if k in ("mem_mb", "runtime")}}
+             for r in workflow.rules}
+print("RULES=" + json.dumps(rules))
+"""
+
+
+def parsed_rules() -> dict:
+    """Every rule of the workflow as Snakemake parses it: ``{name: {"norun": bool, "resources": {...}}}``."""
+    out = subprocess.run([sys.executable, "-c", PARSE_RULES], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
+    line = next(ln for ln in out.stdout.splitlines() if ln.startswith("RULES="))
+    return json.loads(line[len("RULES="):])
+
+
 def test_every_rule_with_a_job_has_resources():
-    files = sorted((ROOT / "workflow" / "rules").glob("*.smk"))
-    assert len(files) >= 9
-    for smk in files:
-        for block in smk.read_text().split("\nrule ")[1:]:
-            name = block.split(":", 1)[0]
-            assert "mem_mb=" in block and "runtime=" in block, f"rule {name} in {smk.name} has no mem_mb/runtime"
+    """Every rule Snakemake would submit as a job (all but the target-only ``all``) declares mem_mb and runtime."""
+    rules = parsed_rules()
+    assert {"cell_point", "ring_point", "provenance", "all"} <= set(rules), sorted(rules)
+    jobs = {name: r["resources"] for name, r in rules.items() if not r["norun"]}
+    assert "all" not in jobs
+    missing = sorted(f"{name}: {res}" for name, res in jobs.items()
+                     if not all(res.get(k) == "function" or (res.get(k) or 0) > 0 for k in ("mem_mb", "runtime")))
+    assert not missing, "rules without mem_mb/runtime:\n" + "\n".join(missing)
 
 
 @pytest.mark.skipif(not SNAKEMAKE.exists(), reason="snakemake not in the venv")
@@ -43,13 +79,6 @@ def test_dry_run_with_the_profile_plans_the_sweep(tmp_path):
 
 
 def test_provenance_maps_every_file_to_its_rule_and_config(tmp_path, monkeypatch):
-    import json
-    from types import SimpleNamespace as NS
-
-    from snakemake.io import regex_from_filepattern
-
-    from kirigami.pipeline import rules as kw
-
     monkeypatch.chdir(tmp_path)
     out = tmp_path / "out"
     for f in ("cells/cell_H0.500_d0.020.json", "designs/fig1e/shape.vtp", "logs/x.log", "odd.txt"):
@@ -60,8 +89,10 @@ def test_provenance_maps_every_file_to_its_rule_and_config(tmp_path, monkeypatch
     rules = {n: {"outputs": [p], "output_regex": [regex_from_filepattern(p)],
                  "config_sections": ["mesh"] if n == "cell_point" else ["balloons"]} for n, p in pat.items()}
     cfg = {"mesh": {"order": 2}, "balloons": {"rows": 20}}
-    kw.provenance([], NS(json=str(out / "provenance.json")), NS(out_dir=str(out), config=cfg, rules=rules), None,
-                  [str(tmp_path / "prov.log")])
+    smk = NS(rule="provenance", input=[], output=NS(json=str(out / "provenance.json")), wildcards=None,
+             params=NS(out_dir=str(out), config=cfg, rules=rules), log=[str(tmp_path / "prov.log")],
+             scriptdir=str(ROOT / "workflow" / "scripts"))
+    run(render, smk)  # as the rule's script calls it
     rec = json.loads((out / "provenance.json").read_text())
     files = rec["files"]
     assert files[f"{out}/cells/cell_H0.500_d0.020.json"]["rule"] == "cell_point"

@@ -1,5 +1,6 @@
 """Faults: a solve that fails is recorded as failed, shown as failed, and never interpolated across;
-every result file is written atomically (issue 8, items 3 and 4).
+every result file is written atomically (issue 8, items 3 and 4): a writer interrupted midway (the
+library call made to fail) leaves the old file whole and no temporary behind.
 
 The Newton tests use toy potentials (no FE); one FE test forces a real cell to fail on a tiny
 order-1 mesh (well under a second).
@@ -9,18 +10,30 @@ from __future__ import annotations
 
 import json
 import math
+import re
+from importlib import metadata
 from pathlib import Path
 
+import matplotlib.figure
+import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 import pytest
 import scipy.sparse as sp
+import yaml
+from conftest import ROOT
+from design_tables import fast_config, write_cell_table
 
-from kirigami.models import cell
 from kirigami import files as logs
-from kirigami.models import ring
 from kirigami.fem.newton import NewtonSettings, solve_path
+from kirigami.geometry.mesh import load_mesh, save_mesh
 from kirigami.inputs.tables import load_cell_table, load_ring_table
+from kirigami.models import cell, ring
+from kirigami.pipeline.cells import write_solved
+from kirigami.pipeline.design import run_design
+from kirigami.pipeline.step import save_figure
+from kirigami.plots.cell import plot_cell_strains
+from kirigami.plots.ring import plot_ring
 
 SRC = Path(__file__).resolve().parents[1] / "src" / "kirigami"
 TINY_MESH = {"order": 1, "size_slit_mm": 0.3, "size_panel_mm": 4.0, "size_hinge_mm": 0.3}
@@ -99,19 +112,14 @@ def test_the_cutback_budget_ends_the_ramp():
 
 @pytest.fixture(scope="module")
 def failed_record(tmp_path_factory):
-    """A real FE cell forced to fail (two Newton iterations a step, one cut-back), through run_point."""
-    import yaml
-
-    from conftest import ROOT
-
+    """A real FE cell forced to fail (two Newton iterations a step, one cut-back), as the cell_point rule
+    solves and writes it (mesh file, sweep point, JSON record)."""
     cfg = yaml.safe_load(open(ROOT / "config.yaml"))
     cfg["mesh"] = dict(TINY_MESH)
     cfg["solver"] = {**cfg["solver"], "newton_max_iter": 2, "max_cutbacks": 1, "load_steps": 1}
     d = tmp_path_factory.mktemp("failed")
-    from kirigami.geometry.mesh import save_mesh
-
     save_mesh(d / "m.npz", cell.build_mesh(cfg, 0.5, 0.18))
-    cell.run_point(cfg, 0.5, 0.18, d / "m.npz", d / "cell.json")
+    write_solved(cell.point_state(cfg, 0.5, 0.18, load_mesh(d / "m.npz")), d / "cell.json")
     return json.loads((d / "cell.json").read_text())
 
 
@@ -139,7 +147,8 @@ def _cell_records(failed):
 
 
 def test_cell_table_keeps_the_failed_point_flagged_with_empty_strains(failed_record, tmp_path):
-    frame = cell.gather_table(_cell_records(failed_record), tmp_path / "cells.csv")
+    frame = cell.gather_table(_cell_records(failed_record))
+    logs.write_csv(tmp_path / "cells.csv", frame)
     t = pd.read_csv(tmp_path / "cells.csv")
     assert len(t) == 4 and len(frame) == 4
     bad = t[(t.H_over_L == 0.5) & (t.delta1_over_L == 0.18)].iloc[0]
@@ -149,7 +158,7 @@ def test_cell_table_keeps_the_failed_point_flagged_with_empty_strains(failed_rec
 
 
 def test_interpolation_next_to_a_failed_point_is_refused(failed_record, tmp_path, caplog):
-    cell.gather_table(_cell_records(failed_record), tmp_path / "cells.csv")
+    logs.write_csv(tmp_path / "cells.csv", cell.gather_table(_cell_records(failed_record)))
     with caplog.at_level("WARNING", logger="kirigami"):
         table = load_cell_table(tmp_path / "cells.csv")
     assert "did not converge and are excluded" in caplog.text and "(H/L 0.5, delta1/L 0.18)" in caplog.text
@@ -161,19 +170,15 @@ def test_interpolation_next_to_a_failed_point_is_refused(failed_record, tmp_path
     assert ez[4] == pytest.approx(0.12)
 
 
-def test_the_cell_figure_crosses_out_the_failed_point(failed_record, tmp_path, monkeypatch):
-    from kirigami.plots import cell as fig
-
-    cell.gather_table(_cell_records(failed_record), tmp_path / "cells.csv")
-    fig.plot_cell_strains(tmp_path / "cells.csv", tmp_path / "f.png")  # the real writer, once
-    assert (tmp_path / "f.png").stat().st_size > 0
-    seen = []
-    monkeypatch.setattr(fig, "save", lambda f, png, pdf: seen.append(f))
-    fig.plot_cell_strains(tmp_path / "cells.csv", None)
-    for ax in seen[0].axes[:2]:
+def test_the_cell_figure_crosses_out_the_failed_point(failed_record, tmp_path):
+    logs.write_csv(tmp_path / "cells.csv", cell.gather_table(_cell_records(failed_record)))
+    figure = plot_cell_strains(pd.read_csv(tmp_path / "cells.csv"))
+    for ax in figure.axes[:2]:
         crosses = [ln for ln in ax.get_lines() if ln.get_label() == "not converged"]
         assert len(crosses) == 1 and crosses[0].get_marker() == "x"
         assert list(crosses[0].get_xdata()) == [0.18] and list(crosses[0].get_ydata()) == [0.5]
+    save_figure(figure, tmp_path / "f.png")  # and it saves
+    assert (tmp_path / "f.png").stat().st_size > 0
 
 
 def _ring_records():
@@ -186,23 +191,20 @@ def _ring_records():
     return recs
 
 
-def test_ring_table_figure_and_inversion_exclude_a_failed_ring(tmp_path, monkeypatch):
+def test_ring_table_figure_and_inversion_exclude_a_failed_ring(tmp_path):
     cells = tmp_path / "cells.csv"
     pd.DataFrame({"H_over_L": [0.5] * 3, "delta1_over_L": [0.02, 0.10, 0.18], "eps_z": [0.3, np.nan, 0.1],
                   "eps_phi": [0.05, np.nan, 0.01], "converged": [True, False, True]}).to_csv(cells, index=False)
-    frame = ring.gather_table(_ring_records(), cells, 0.5, tmp_path / "ring.csv")
+    frame = ring.gather_table(_ring_records(), pd.read_csv(cells), 0.5)
+    logs.write_csv(tmp_path / "ring.csv", frame)
     t = pd.read_csv(tmp_path / "ring.csv")
     bad = t[t.delta1_over_L == 0.10].iloc[0]
     assert not bool(bad.converged) and np.isnan(bad.eps_z) and np.isnan(bad.dtheta_rad) and bad.reason
     # the cell's eps_z beside the ring's is interpolated over converged cells only (0.02 .. 0.18)
     assert frame.loc[frame.delta1_over_L == 0.06, "eps_z_cell"].iloc[0] == pytest.approx(0.3 - 0.04 / 0.16 * 0.2)
     # the ring figure crosses it out
-    from kirigami.plots import ring as rfig
-
-    seen = []
-    monkeypatch.setattr(rfig, "save", lambda f, png, pdf: seen.append(f))
-    rfig.plot_ring(tmp_path / "ring.csv", None)
-    crosses = [ln for ln in seen[0].axes[0].get_lines() if ln.get_label() == "not converged"]
+    figure = plot_ring(pd.read_csv(tmp_path / "ring.csv"))
+    crosses = [ln for ln in figure.axes[0].get_lines() if ln.get_label() == "not converged"]
     assert len(crosses) == 1 and list(crosses[0].get_xdata()) == [0.10]
     # a bending angle between the neighbours of the failed ring has no row; outside that gap it has
     table = load_ring_table(tmp_path / "ring.csv", 0.5, 0.18)
@@ -215,15 +217,10 @@ def test_ring_table_figure_and_inversion_exclude_a_failed_ring(tmp_path, monkeyp
 
 def test_a_design_never_lands_on_a_failed_point(tmp_path):
     """The design objective charges rows without converged data; the summary lists what was excluded."""
-    from design_tables import fast_config, write_cell_table
-    from kirigami.design import inverse as design
-
-    from conftest import ROOT
-
     cfg = fast_config()
     cfg["designs"]["optimisers"].update({"methods": ["lbfgsb-multistart"], "lbfgsb_starts": 1, "lbfgsb_maxiter": 60})
     table = write_cell_table(tmp_path / "c.csv", failed=[(1.0, 0.1)])
-    design.run_design("j", ROOT / "resources/targets/jar.csv", "axisymmetric", 3, 25, cfg, tmp_path / "j",
+    run_design("j", ROOT / "resources/targets/jar.csv", "axisymmetric", 3, 25, cfg, tmp_path / "j",
                       tmp_path / "j" / "fig", cell_table=table)
     s = json.loads((tmp_path / "j" / "summary.json").read_text())
     assert s["tables"]["cell"]["excluded_points"] == [[1.0, 0.1]]
@@ -256,47 +253,96 @@ def test_atomic_path_keeps_the_suffix_and_replaces_whole(tmp_path):
     assert target.read_text() == "a\n2\n" and len(list(target.parent.iterdir())) == 1
 
 
-WRITERS = ("to_csv(", "savefig(", "json.dump(", "meshio.write(", ".save(", "np.savez(", "tree.write(")
+def _half_then_fail(exc):
+    """A stand-in for a library writer: writes half a file into the path it was given, then raises ``exc``."""
+
+    def write(*args, **kwargs):
+        target = next((a for a in args if isinstance(a, (str, Path))), None) or kwargs.get("fname")
+        if target is None:  # json.dump(data, f): the open file is the second argument
+            args[1].write('{"half')
+        else:
+            Path(target).write_text("half,")
+        raise exc
+
+    return write
 
 
-def test_every_result_writer_in_the_package_goes_through_atomic_path():
-    """Each call that writes a file writes into the temporary of an ``atomic_path`` block
-    (or is ``logs.write_json`` / ``logs.write_csv``, which do)."""
-    offenders = []
-    for path in sorted(SRC.rglob("*.py")):
-        lines = path.read_text().splitlines()
-        for k, line in enumerate(lines):
-            code = line.split("#", 1)[0]
-            if not any(w in code for w in WRITERS) or "def " in code:
-                continue
-            window = "\n".join(lines[max(0, k - 4):k + 1])
-            shape_save = "shape.save(" in code  # shape.save is itself atomic (checked below)
-            if "atomic_path" in window or "tmp" in code or shape_save:
-                continue
-            offenders.append(f"{path.relative_to(SRC.parent)}:{k + 1}: {line.strip()}")
-    assert not offenders, "writers outside atomic_path:\n" + "\n".join(offenders)
+def _unchanged_and_clean(target: Path, before: bytes) -> None:
+    assert target.read_bytes() == before, "the old file was overwritten by a failed write"
+    assert sorted(p.name for p in target.parent.iterdir()) == [target.name], "a temporary was left behind"
 
 
-def test_shape_save_is_atomic():
-    src = (SRC / "design" / "shapes.py").read_text()
-    body = src[src.index("def save("):]
-    assert "atomic_path" in body.split("\ndef ", 1)[0]
+INTERRUPTS = [RuntimeError("disk full"), KeyboardInterrupt(), SystemExit(143)]
+
+
+@pytest.mark.parametrize("exc", INTERRUPTS, ids=lambda e: type(e).__name__)
+def test_an_interrupted_json_write_leaves_the_old_file(tmp_path, monkeypatch, exc):
+    target = tmp_path / "r.json"
+    logs.write_json(target, {"v": 1})
+    before = target.read_bytes()
+    monkeypatch.setattr(json, "dump", _half_then_fail(exc))
+    with pytest.raises(type(exc)):
+        logs.write_json(target, {"v": 2})
+    _unchanged_and_clean(target, before)
+
+
+@pytest.mark.parametrize("exc", INTERRUPTS, ids=lambda e: type(e).__name__)
+def test_an_interrupted_csv_write_leaves_the_old_file(tmp_path, monkeypatch, exc):
+    target = tmp_path / "t.csv"
+    logs.write_csv(target, pd.DataFrame({"a": [1.0]}))
+    before = target.read_bytes()
+    monkeypatch.setattr(pd.DataFrame, "to_csv", lambda self, path, **kw: _half_then_fail(exc)(path))
+    with pytest.raises(type(exc)):
+        logs.write_csv(target, pd.DataFrame({"a": [2.0]}))
+    _unchanged_and_clean(target, before)
+
+
+@pytest.mark.parametrize("exc", INTERRUPTS, ids=lambda e: type(e).__name__)
+def test_an_interrupted_figure_save_leaves_the_old_figure(tmp_path, monkeypatch, exc):
+    """save_figure writes the PNG and the PDF each atomically: a failure in the PDF keeps both old files
+    whole (the PNG already replaced is a complete new file), and no temporary is left."""
+    png, pdf = tmp_path / "f.png", tmp_path / "f.pdf"
+    fig = plt.figure()
+    fig.gca().plot([0, 1], [0, 1])
+    save_figure(fig, png, pdf)
+    old_pdf = pdf.read_bytes()
+    assert png.read_bytes().startswith(b"\x89PNG") and old_pdf.startswith(b"%PDF")
+    real = matplotlib.figure.Figure.savefig
+
+    def savefig(self, fname, **kw):
+        if kw.get("format") == "pdf":
+            _half_then_fail(exc)(fname)
+        return real(self, fname, **kw)
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", savefig)
+    fig = plt.figure()
+    with pytest.raises(type(exc)):
+        save_figure(fig, png, pdf)
+    plt.close(fig)
+    assert pdf.read_bytes() == old_pdf and png.read_bytes().startswith(b"\x89PNG")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["f.pdf", "f.png"], "a temporary was left behind"
+
+
+def test_a_writer_that_fails_inside_atomic_path_leaves_nothing(tmp_path, monkeypatch):
+    """A writer of any library (here numpy's savez) failing inside an atomic_path block: no target, no temporary."""
+    target = tmp_path / "sub" / "m.npz"
+    monkeypatch.setattr(np, "savez", _half_then_fail(OSError("quota")))
+    with pytest.raises(OSError):
+        with logs.atomic_path(target) as tmp:
+            np.savez(tmp, a=np.zeros(3))
+    assert not target.exists() and list(target.parent.iterdir()) == []
 
 
 # --------------------------------------------------------------------------- dependencies
 
 
 def _norm(name: str) -> str:
-    import re
-
     return re.sub(r"[-_.]+", "-", name).lower()
 
 
 def test_constraints_pin_the_installed_stack_and_nothing_machine_specific():
     """constraints.txt (what `make setup` installs through) pins exactly what this venv runs: every
     installed distribution at its installed version, never the editable package or a local path."""
-    from importlib import metadata
-
     root = SRC.parents[1]
     lines = [ln.split("#", 1)[0].strip() for ln in (root / "constraints.txt").read_text().splitlines()]
     pins = {}
@@ -315,3 +361,19 @@ def test_constraints_pin_the_installed_stack_and_nothing_machine_specific():
     assert not wrong, f"pins differ from the venv: {wrong}"
     assert not missing, f"pinned but not installed: {missing}"
     assert "-c constraints.txt" in (root / "Makefile").read_text()
+
+
+def test_the_conda_environment_installs_the_project_through_the_constraints():
+    """workflow/envs/kirigami.yaml (for --software-deployment-method conda): Python 3.11 and the project
+    installed by pip with constraints.txt; its paths name the project both from workflow/envs/ and from
+    .snakemake/conda/, where Snakemake copies the file before it creates the environment."""
+    root = SRC.parents[1]
+    env = yaml.safe_load((root / "workflow" / "envs" / "kirigami.yaml").read_text())
+    deps = env["dependencies"]
+    assert any(isinstance(d, str) and d.replace(" ", "").startswith("python=3.11") for d in deps), deps
+    pip = next(d["pip"] for d in deps if isinstance(d, dict) and "pip" in d)
+    flags = dict(line.split(None, 1) for line in pip)
+    assert set(flags) == {"-c", "-e"}, pip
+    for folder in (root / "workflow" / "envs", root / ".snakemake" / "conda"):
+        assert (folder / flags["-c"]).resolve() == root / "constraints.txt"
+        assert (folder / flags["-e"]).resolve() == root

@@ -8,6 +8,7 @@ import subprocess
 import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -15,15 +16,17 @@ import shapely
 import yaml
 
 from design_tables import fast_config, write_cell_table, write_ring_table
-from kirigami.design import removal
+from kirigami.design import joint_squash, neck, strip_rows
+from kirigami.design.forward import polyline_distance
+from kirigami.design.problems import AxisymmetricProblem, PathProblem
 from kirigami.geometry import strips
-from kirigami.inputs import targets
-from kirigami.design.inverse import AxisymmetricProblem, PathProblem
-from kirigami.geometry.sheet import Sheet
 from kirigami.geometry.cut_file import write_svg
-from kirigami.models.strip import eps_total
+from kirigami.geometry.sheet import Sheet
+from kirigami.inputs import targets
 from kirigami.inputs.tables import load_cell_table, load_ring_table
-from kirigami.inputs.targets import Target, TargetError
+from kirigami.inputs.targets import Target, TargetError, load_target
+from kirigami.models.strip_removal import eps_total
+from kirigami.pipeline import removal as stage
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGETS = ROOT / "resources" / "targets"
@@ -48,7 +51,7 @@ def cfg():
 
 @pytest.fixture(scope="module")
 def hoop(cfg):
-    return removal.strip_hoop(cfg, 16 * L / (2 * np.pi))
+    return strip_rows.strip_hoop(cfg, 16 * L / (2 * np.pi))
 
 
 # --------------------------------------------------------------------------- Eq. 8 and the strip rule
@@ -61,8 +64,8 @@ def test_eq8_by_hand():
     assert strips.strip_width(0.36, L, B, "paper") == pytest.approx(5.28)
     assert strips.strip_width(0.36, L, B, "tip_to_tip") == pytest.approx(4.98)
     # a ring row of 16 with one cell removed on each side: (14 * 0.03 + 2 * 3.6) / 16
-    assert removal.ring_hoop(0.03, 3.6, 16, 1) == pytest.approx(0.47625)
-    assert removal.ring_hoop(0.03, 3.6, 16, 0) == pytest.approx(0.03)
+    assert neck.ring_hoop(0.03, 3.6, 16, 1) == pytest.approx(0.47625)
+    assert neck.ring_hoop(0.03, 3.6, 16, 0) == pytest.approx(0.03)
 
 
 def test_strip_hoop_is_the_strip_model(cfg, hoop):
@@ -76,7 +79,7 @@ def test_strip_rows_follow_eq8(tables, hoop):
     cells = load_cell_table(tables[0])
     t = Target("axisymmetric", np.array([[50.0, 0.0], [50.0, 100.0]]))
     strips = np.array([True, False, True])
-    p = removal.StripAxisymmetricProblem(t, cells, 3, 16, L, strips, hoop, B, "paper")
+    p = strip_rows.StripAxisymmetricProblem(t, cells, 3, 16, L, strips, hoop, B, "paper")
     base = AxisymmetricProblem(t, cells, 3, 16, L)
     u = np.array([0.2, 0.5, 0.9, 0.1, 0.4, 0.7])
     a, b = p.predict(u), base.predict(u)
@@ -103,7 +106,7 @@ def test_removal_never_makes_an_infeasible_pattern():
     with pytest.raises(strips.RemovalError, match="even number"):
         strips.strip_cells(15)
     with pytest.raises(strips.RemovalError, match="m <="):
-        removal.removed_columns(0, 16, 4)
+        neck.removed_columns(0, 16, 4)
     # every delta1 of the design range leaves room for the per-row strip
     for rule in strips.STRIP_RULES:
         w = strips.strip_width(np.linspace(0.02, 0.18, 9) * L, L, B, rule)
@@ -113,20 +116,20 @@ def test_removal_never_makes_an_infeasible_pattern():
 def test_constant_w_e_bounds_the_strip_rows_hinges(tables, hoop):
     cells = load_cell_table(tables[0])
     t = Target("axisymmetric", np.array([[50.0, 0.0], [50.0, 100.0]]))
-    p = removal.StripAxisymmetricProblem(t, cells, 2, 16, L, [True, False], hoop, B, "paper", w_e_const=2.53)
+    p = strip_rows.StripAxisymmetricProblem(t, cells, 2, 16, L, [True, False], hoop, B, "paper", w_e_const=2.53)
     assert p.hi[2] == pytest.approx((6 - 5.06) / 2 / L) and p.hi[3] == pytest.approx(0.18)
     with pytest.raises(strips.RemovalError, match="fits no cell"):
-        removal.StripAxisymmetricProblem(t, cells, 2, 16, L, [True, False], hoop, B, "paper", w_e_const=2.9)
+        strip_rows.StripAxisymmetricProblem(t, cells, 2, 16, L, [True, False], hoop, B, "paper", w_e_const=2.9)
 
 
 def test_removed_cells_are_symmetric_about_the_bending_plane():
     for stiff in (0, 8):
         for m in (1, 2, 3):
-            cols = removal.removed_columns(stiff, 16, m)
+            cols = neck.removed_columns(stiff, 16, m)
             assert len(cols) == 2 * m and stiff not in cols
             # reflection about the stiff cell's centre maps column c to 2 stiff - c
             assert sorted((2 * stiff - c) % 16 for c in cols) == cols
-    assert removal.removed_columns(0, 16, 1) == [4, 12]
+    assert neck.removed_columns(0, 16, 1) == [4, 12]
 
 
 # --------------------------------------------------------------------------- cut file
@@ -148,7 +151,7 @@ def test_svg_cuts_out_the_strips(tmp_path):
     sheet = Sheet(L=L, b=B, delta2=0.36, H=H, delta1=np.repeat(d1[:, None], n_phi, 1))
     w_e = strips.strip_width(d1, L, B) / 2
     with_strips = np.array([True, False, True])
-    rects = removal._strip_rects(H, d1, w_e, with_strips, n_phi, L, B)
+    rects = strip_rows.strip_rects(H, d1, w_e, with_strips, n_phi, L, B)
     assert len(rects) == 2 * len(strips.strip_cells(n_phi))
     write_svg(sheet, tmp_path / "cut.svg", removed=rects)
     root = ET.parse(tmp_path / "cut.svg").getroot()
@@ -182,8 +185,6 @@ def test_squash_and_calabash_targets_load():
     assert t.joint_z == pytest.approx(130.0) and t.bulb.points[:, 0].max() / R == pytest.approx(1.95, abs=0.01)
     assert np.allclose(t.neck.points[0], 0.0) and t.neck_radius[-1] / R == pytest.approx(1.45, abs=1e-3)
     np.testing.assert_allclose(t.neck_in_frame[0], [0.0, 130.0])
-    from kirigami.inputs.targets import load_target
-
     c = load_target(TARGETS / "calabash.csv", "axisymmetric")
     assert c.points[:, 0].max() / R > 1.45 and c.height == pytest.approx(200.0)
 
@@ -216,46 +217,67 @@ def test_joint_objective_reduces_to_the_two_separate_ones(tables, hoop):
     cells = load_cell_table(tables[0])
     ring = load_ring_table(tables[1], 0.5, 0.18)
     t = targets.load_squash_target(TARGETS / "squash.csv")
-    bulb = removal.StripAxisymmetricProblem(t.bulb, cells, 4, 16, L, [False, True, True, False], hoop, B)
-    neck = PathProblem(t.neck, ring, 5, 16, L, cells)
+    bulb = strip_rows.StripAxisymmetricProblem(t.bulb, cells, 4, 16, L, [False, True, True, False], hoop, B)
+    path = PathProblem(t.neck, ring, 5, 16, L, cells)
     rng = np.random.default_rng(0)
-    U = rng.uniform(size=(7, bulb.n_var + neck.n_var))
-    dec = removal.JointSquashProblem(bulb, neck, coupled=False)
-    np.testing.assert_allclose(dec.objective(U), bulb.objective(U[:, :8]) + neck.objective(U[:, 8:]), rtol=1e-14)
-    np.testing.assert_allclose(dec.objective(U, 0.1), bulb.objective(U[:, :8], 0.1) + neck.objective(U[:, 8:], 0.1),
+    U = rng.uniform(size=(7, bulb.n_var + path.n_var))
+    dec = joint_squash.JointSquashProblem(bulb, path, coupled=False)
+    np.testing.assert_allclose(dec.objective(U), bulb.objective(U[:, :8]) + path.objective(U[:, 8:]), rtol=1e-14)
+    np.testing.assert_allclose(dec.objective(U, 0.1), bulb.objective(U[:, :8], 0.1) + path.objective(U[:, 8:], 0.1),
                                rtol=1e-13)
     # coupled: the neck at the bulb's predicted top, one size term for the whole length
-    joint = removal.JointSquashProblem(bulb, neck, coupled=True)
-    from kirigami.design.inverse import polyline_distance
-
+    joint = joint_squash.JointSquashProblem(bulb, path, coupled=True)
     for u in U:
-        pa, pp = bulb.predict(u[:8]), neck.predict(u[8:])
+        pa, pp = bulb.predict(u[:8]), path.predict(u[8:])
         da = polyline_distance(np.column_stack([pa["r_mm"], pa["z_mm"]]), bulb.polyline).sum()
         dp = polyline_distance(np.column_stack([pp["x_mm"], pp["z_mm"] + pa["z_top_mm"]]), t.neck_in_frame).sum()
         size = abs(pa["z_top_mm"] + pp["length_mm"] - t.bulb.height - t.neck.length)
         assert joint.objective(u) == pytest.approx(da + dp + size, rel=1e-12)
         # when the bulb lands on its height the two frames agree: the coupled distances are the separate ones
-    sa, sp = bulb.terms(U[0, :8]), neck.terms(U[0, 8:])
+    sa, sp = bulb.terms(U[0, :8]), path.terms(U[0, 8:])
     assert joint.terms(U[0])["bulb"] == sa and joint.terms(U[0])["neck"] == sp
 
 
 # --------------------------------------------------------------------------- designs end to end (fixture tables)
 
 
+class Files(dict):
+    """Snakemake's named file lists, as far as the stage functions use them (``x.name`` and ``x["name"]``)."""
+
+    __getattr__ = dict.__getitem__
+
+
+def _job(inputs: dict, outputs: dict, cfg: dict | None = None) -> SimpleNamespace:
+    return SimpleNamespace(input=Files(inputs), output=Files(outputs), params=SimpleNamespace(cfg=cfg))
+
+
 def test_squash_and_calabash_end_to_end(tables, cfg, tmp_path):
     c = {**cfg, "removal": {**cfg["removal"], "squash": {**cfg["removal"]["squash"], "bulb_rows": 6, "neck_rows": 23},
                              "calabash": {**cfg["removal"]["calabash"], "rows": 10}}}
-    s = removal.run_squash(c, TARGETS / "squash.csv", tables[0], tables[1], tmp_path / "squash", tmp_path / "squash")
-    for f in ("design.csv", "design_first.csv", "design_joint.csv", "summary.json", "cut_pattern.svg", "shape.vtp"):
-        assert (tmp_path / "squash" / f).is_file(), f
+    sq, ca = tmp_path / "squash", tmp_path / "calabash"
+    sq_out = {"design": sq / "design.csv", "first": sq / "design_first.csv", "joint": sq / "design_joint.csv",
+              "summary": sq / "summary.json", "pattern": sq / "cut_pattern.svg",
+              "pattern_first": sq / "cut_pattern_first.svg", "shape": sq / "shape.vtp",
+              "shape_first": sq / "shape_first.vtp", "figure": sq / "figure.json"}
+    stage.squash(_job({"target": TARGETS / "squash.csv", "cell_table": tables[0], "ring_table": tables[1]}, sq_out, c))
+    for f in sq_out.values():
+        assert f.is_file(), f
+    stage.squash_figure(_job({"target": TARGETS / "squash.csv", "figure": sq_out["figure"]},
+                             {"png": tmp_path / "squash.png", "pdf": tmp_path / "squash.pdf"}))
     assert (tmp_path / "squash.png").is_file() and (tmp_path / "squash.pdf").is_file()
+    s = json.loads(sq_out["summary"].read_text())
     mm = s["mismatch_mm"]
     assert s["strip_rows"], "the bulb is twice R wide: it needs strips"
     assert mm["improved"]["silhouette_mm"] < mm["first"]["silhouette_mm"]
     assert s["neck_removed_rows"] and max(s["neck_removed_rows"]) == 22  # the bulge is at the tip
     assert s["joint"]["objective_mm"] <= s["joint"]["two_step_objective_mm"] + 1e-9
-    ET.parse(tmp_path / "squash" / "cut_pattern.svg")
-    k = removal.run_calabash(c, TARGETS / "calabash.csv", tables[0], tmp_path / "calabash", tmp_path / "calabash")
+    ET.parse(sq_out["pattern"])
+    ca_out = {"design": ca / "design.csv", "first": ca / "design_first.csv", "summary": ca / "summary.json",
+              "pattern": ca / "cut_pattern.svg", "shape": ca / "shape.vtp", "figure": ca / "figure.json"}
+    stage.calabash(_job({"target": TARGETS / "calabash.csv", "cell_table": tables[0]}, ca_out, c))
+    stage.calabash_figure(_job({"target": TARGETS / "calabash.csv", "figure": ca_out["figure"]},
+                               {"png": tmp_path / "calabash.png", "pdf": tmp_path / "calabash.pdf"}))
+    assert (tmp_path / "calabash.png").is_file()
+    k = json.loads(ca_out["summary"].read_text())
     assert k["strip_rows"] and k["improved"]["shape_mismatch_mm"] < k["first"]["shape_mismatch_mm"]
-    summ = json.loads((tmp_path / "calabash" / "summary.json").read_text())
-    assert summ["n_phi"] == 16 and summ["n_rows"] == 10
+    assert k["n_phi"] == 16 and k["n_rows"] == 10

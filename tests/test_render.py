@@ -1,13 +1,17 @@
 """Off-screen renders (kirigami.render): the cut file read back, wrapped on the cylinder, a picture that is not blank."""
 
 import json
+from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
-from kirigami.geometry import cut_file as pattern
-from kirigami.plots import render
 from kirigami.design import shapes as shape
+from kirigami.geometry import cut_file as pattern
+from kirigami.pipeline import render as stage
+from kirigami.pipeline.design import save_polydata
+from kirigami.plots import render
 from kirigami.geometry.sheet import Sheet
 from kirigami.inputs.targets import Target
 
@@ -20,7 +24,7 @@ def sheet():
 
 def test_cut_file_read_back(sheet, tmp_path):
     n = pattern.write_svg(sheet, tmp_path / "cut.svg")
-    cut = render.read_cut_file(tmp_path / "cut.svg")
+    cut = pattern.read_cut_file(tmp_path / "cut.svg")
     assert cut["slits"].shape == (n, 2, 2)
     assert np.isclose(cut["width"], sheet.width) and np.isclose(cut["height"], sheet.height)
     xy = cut["slits"].reshape(-1, 2)
@@ -43,11 +47,11 @@ def test_render_is_not_blank(sheet, tmp_path):
     R = sheet.width / (2 * np.pi)
     r = R * np.array([1.05, 1.3, 1.1])
     z = np.array([3.5, 13.0, 26.0])
-    shape.save(shape.axisymmetric_shape(r, z, 33.0), tmp_path / "shape.vtp")
     pattern.write_svg(sheet, tmp_path / "cut.svg")
     target = Target("axisymmetric", np.column_stack([[r[0], r[1], r[2], r[2]], [0.0, 13.0, 26.0, 33.0]]), "t")
-    img = render.render_design(tmp_path / "shape.vtp", tmp_path / "cut.svg", tmp_path / "r.png", 12.0, target,
-                               title="test", window=(640, 400))
+    img = render.render_design(shape.axisymmetric_shape(r, z, 33.0), pattern.read_cut_file(tmp_path / "cut.svg"),
+                               12.0, target, title="test", window=(640, 400))
+    stage.save_png(img, tmp_path / "r.png")
     assert img.shape[:2] == (400, 640)
     assert 0.05 < render.nonblank_fraction(img) < 0.9
     assert img.std() > 10
@@ -63,10 +67,35 @@ def test_render_is_not_blank(sheet, tmp_path):
 def test_render_named_reads_the_design_folder(sheet, tmp_path):
     d = tmp_path / "designs" / "hooky"
     x, z = np.array([0.0, 2.0, 8.0]), np.array([6.0, 12.0, 17.0])
-    shape.save(shape.path_shape(x, z, np.full(3, 16.0)), d / "shape.vtp")
+    save_polydata(shape.path_shape(x, z, np.full(3, 16.0)), d / "shape.vtp")
     pattern.write_svg(Sheet(L=12.0, b=0.3, delta2=0.36, H=np.full(3, 6.0), delta1=np.full((3, 8), 0.36)),
                       d / "cut_pattern.svg")
     (d / "summary.json").write_text(json.dumps({"name": "hooky", "kind": "balloon", "n_rows": 3, "n_phi": 8,
                                                 "P_kPa": 20.0}))
-    img = render.render_named("hooky", d, tmp_path / "render_hooky.png", 12.0)
+    img = stage.design_picture("hooky", d, 12.0)
+    stage.save_png(img, tmp_path / "render_hooky.png")
     assert render.nonblank_fraction(img) > 0.05 and (tmp_path / "render_hooky.png").is_file()
+
+
+def test_git_commit_is_the_head_or_none_outside_a_repository(tmp_path):
+    head = stage.git_commit(Path(__file__).parent)
+    assert head is not None and len(head) == 40 and all(c in "0123456789abcdef" for c in head)
+    assert stage.git_commit(tmp_path) is None
+
+
+def test_provenance_names_each_file_and_its_rule(tmp_path):
+    out = tmp_path / "results"
+    (out / "tables").mkdir(parents=True)
+    (out / "logs").mkdir()
+    (out / "tables" / "t.csv").write_text("a\n1\n")
+    (out / "logs" / "x.log").write_text("log")
+    rules = {"table": {"outputs": [f"{out}/tables/t.csv"], "output_regex": [f"^{out}/tables/t\\.csv$"],
+                       "config_sections": ["geometry"]}}
+    smk = SimpleNamespace(params=SimpleNamespace(out_dir=str(out), config={"geometry": {}}, rules=rules),
+                          output=SimpleNamespace(json=str(out / "provenance.json")), scriptdir=str(Path(__file__).parent))
+    stage.provenance(smk)
+    rec = json.loads((out / "provenance.json").read_text())
+    assert list(rec["files"]) == [f"{out}/tables/t.csv"]
+    assert rec["files"][f"{out}/tables/t.csv"]["rule"] == "table"
+    assert rec["rules"]["table"] == {"outputs": [f"{out}/tables/t.csv"], "config_sections": ["geometry"]}
+    assert rec["git_commit_at_run"] == stage.git_commit(Path(__file__).parent)

@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 import pyvista as pv
 
-from kirigami.design.shapes import axisymmetric_shape, path_shape, save
+from kirigami.design.shapes import axisymmetric_shape, path_shape
+from kirigami.pipeline.design import save_polydata as save
 
 
 def test_surface_of_revolution_through_the_rows(tmp_path):

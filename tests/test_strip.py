@@ -3,13 +3,16 @@
 from __future__ import annotations
 
 import json
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 
+from kirigami.fem.materials import GentMembrane
 from kirigami.inputs import config as kconfig
-from kirigami.models import strip
+from kirigami.models import strip, strip_calibration, strip_removal
 from kirigami.models.strip import StripError
+from kirigami.pipeline import strip as strip_stage
 
 MU, T, R, LZ = 0.0405, 0.5, 30.56, 1.054  # MPa, mm, mm, 1 + eps_z of the paper's example
 P10 = 0.01  # 10 kPa in MPa
@@ -22,7 +25,7 @@ def cfg():
 
 @pytest.fixture(scope="module")
 def summary(cfg):
-    return strip.calibration_summary(cfg)
+    return strip_calibration.calibration_summary(cfg)
 
 
 # ----------------------------------------------------------------- worked example
@@ -46,12 +49,12 @@ def test_calibrated_Jm_reproduces_the_strain():
 
 
 def test_eq8_and_row_rule():
-    w = strip.removed_width(1.094, 0.428, 3.59, 12.0)
+    w = strip_removal.removed_width(1.094, 0.428, 3.59, 12.0)
     assert w == pytest.approx(2.53, abs=0.01)
-    assert strip.eps_total(0.428, 3.59, w, 12.0) == pytest.approx(1.094, rel=1e-12)
-    assert strip.w_e_row(0.03 * 12.0, 12.0) == pytest.approx(2.64, abs=1e-12)
+    assert strip_removal.eps_total(0.428, 3.59, w, 12.0) == pytest.approx(1.094, rel=1e-12)
+    assert strip_removal.w_e_row(0.03 * 12.0, 12.0) == pytest.approx(2.64, abs=1e-12)
     # the ends: no strip gives the cell's strain, a whole cell gives the strip's
-    np.testing.assert_allclose(strip.eps_total(0.4, 3.0, np.array([0.0, 12.0]), 12.0), [0.4, 3.0])
+    np.testing.assert_allclose(strip_removal.eps_total(0.4, 3.0, np.array([0.0, 12.0]), 12.0), [0.4, 3.0])
 
 
 # ----------------------------------------------------------------- Eq. 7 itself
@@ -75,14 +78,10 @@ def test_neo_hookean_limit():
 
 def test_thin_wall_equilibrium_against_the_membrane_material():
     """Eq. 7 from the cell model's Gent membrane: P = P11 / (r lam_phi lam_z) at F = diag(lam_phi, lam_z)."""
-    materials = pytest.importorskip("kirigami.fem.materials")
     lam = np.linspace(1.0, 4.6, 30)
     F = np.zeros((2, 2, lam.size))
     F[0, 0], F[1, 1] = lam, LZ
-    try:
-        P11 = materials.GentMembrane(mu=MU, Jm=20.5, t=T).gradient(F)[0, 0]
-    except (AttributeError, TypeError) as e:  # pragma: no cover - another module's interface
-        pytest.skip(f"materials.GentMembrane interface differs: {e}")
+    P11 = GentMembrane(mu=MU, Jm=20.5, t=T).gradient(F)[0, 0]
     np.testing.assert_allclose(strip.pressure(lam, LZ, MU, 20.5, T, R), P11 / (R * lam * LZ), rtol=1e-12)
 
 
@@ -99,7 +98,7 @@ def test_derivative_against_finite_difference(Jm):
 def test_curve_is_monotone_at_fixed_axial_stretch(lz, Jm):
     """dP/dlam_phi > 0 on (lam_0, lam_lock): no limit point (see the module docstring)."""
     assert strip.limit_points(lz, MU, Jm, T, R).lam.size == 0
-    grid = strip._lam_grid(lz, Jm)[1:]
+    grid = strip.lam_grid(lz, Jm)[1:]
     assert np.all(strip.dpressure(grid, lz, MU, Jm, T, R) > 0)
     assert strip.pressure(strip.lam_zero(lz), lz, MU, Jm, T, R) == pytest.approx(0.0, abs=1e-15)
     lam_l = strip.lam_lock(lz, Jm)
@@ -117,7 +116,7 @@ def _cubic():
 @pytest.mark.parametrize("n", [1001, 997])  # the extrema on grid points, and between them
 def test_limit_points_are_where_the_derivative_vanishes(n):
     f, df = _cubic()
-    lp = strip._stationary(f, df, np.linspace(0.0, 5.0, n))
+    lp = strip.stationary_points(f, df, np.linspace(0.0, 5.0, n))
     np.testing.assert_allclose(lp.lam, [1.0, 3.0], atol=1e-12)
     np.testing.assert_allclose(df(lp.lam), 0.0, atol=1e-10)
     assert lp.kind == ("max", "min") and lp.first("max") == pytest.approx((1.0, 5.0))
@@ -158,13 +157,13 @@ BAD = [
     (lambda: strip.pressure(2.0, LZ, MU, 0.005, T, R), "Jm"),  # lam_z alone is past the lock
     (lambda: strip.calibrate_Jm(1e-4, R, T, 0.054, 3.59, MU), "P"),  # below the neo-Hookean pressure
     (lambda: strip.calibrate_Jm(P10, R, T, 0.054, -1.0, MU), "eps_phi_e"),
-    (lambda: strip.removed_width(1.094, 0.428, 0.3, 12.0), "eps_phi_e"),
-    (lambda: strip.removed_width(5.0, 0.428, 3.59, 12.0), "w_e"),
-    (lambda: strip.removed_width(0.1, 0.428, 3.59, 12.0), "w_e"),
-    (lambda: strip.eps_total(0.428, 3.59, 13.0, 12.0), "w_e"),
-    (lambda: strip.eps_total(0.428, 3.59, -0.1, 12.0), "w_e"),
-    (lambda: strip.w_e_row(4.0, 12.0), "delta1"),
-    (lambda: strip.w_e_row(1.0, 0.0), "L"),
+    (lambda: strip_removal.removed_width(1.094, 0.428, 0.3, 12.0), "eps_phi_e"),
+    (lambda: strip_removal.removed_width(5.0, 0.428, 3.59, 12.0), "w_e"),
+    (lambda: strip_removal.removed_width(0.1, 0.428, 3.59, 12.0), "w_e"),
+    (lambda: strip_removal.eps_total(0.428, 3.59, 13.0, 12.0), "w_e"),
+    (lambda: strip_removal.eps_total(0.428, 3.59, -0.1, 12.0), "w_e"),
+    (lambda: strip_removal.w_e_row(4.0, 12.0), "delta1"),
+    (lambda: strip_removal.w_e_row(1.0, 0.0), "L"),
 ]
 
 
@@ -182,14 +181,16 @@ def test_unreachable_pressure_reports_the_maximum():
 # ----------------------------------------------------------------- the rule's function
 
 
-def test_run_calibration_writes_json_and_figure(cfg, tmp_path):
+def test_the_rules_write_the_calibration_then_its_figure_from_it(cfg, tmp_path):
     out = tmp_path / "t" / "strip_calibration.json"
-    strip.run_calibration(cfg, out, tmp_path / "f.png", tmp_path / "f.pdf")
+    strip_stage.strip_calibration(SimpleNamespace(params=SimpleNamespace(cfg=cfg), output=SimpleNamespace(json=out)))
     data = json.loads(out.read_text())
     for key in ("Jm", "eps_phi_e", "w_e_mm", "w_e7_mm", "Jm_config", "limit_point_max_kPa", "branch"):
         assert key in data
     assert data["Jm_sensitivity"] == cfg["strip"]["Jm_sensitivity"]
-    assert (tmp_path / "f.png").stat().st_size > 0 and (tmp_path / "f.pdf").stat().st_size > 0
+    png, pdf = tmp_path / "f.png", tmp_path / "f.pdf"
+    strip_stage.strip_gent(SimpleNamespace(input=SimpleNamespace(json=out), output=SimpleNamespace(png=png, pdf=pdf)))
+    assert png.stat().st_size > 0 and pdf.stat().st_size > 0
 
 
 def test_pressure_is_the_energy_derivative():

@@ -7,9 +7,11 @@ import pytest
 import shapely
 
 from coarse import coarse
-from kirigami.models import supercell
+from kirigami.checks.supercell import compare
+from kirigami.design.strip_rows import strip_hoop
+from kirigami.geometry.mesh import MeshSizes, mesh_sheet
 from kirigami.geometry.sheet import sheet_slits
-from kirigami.geometry.mesh import mesh_sheet
+from kirigami.models import supercell
 
 
 @pytest.fixture
@@ -31,7 +33,7 @@ def test_supercell_mesh_removes_2_w_e_H(ccfg):
     assert (x1 - x0) * (y1 - y0) == pytest.approx(2 * w_e * H, rel=1e-12)
     assert w_e == pytest.approx((L / 2 - 2 * d * L) / 2)
     with_strip = supercell.build_mesh(ccfg, H_over_L, d, "pair")
-    without = mesh_sheet(sheet, periodic_y=True, **supercell.mesh_sizes(ccfg))
+    without = mesh_sheet(sheet, periodic_y=True, **MeshSizes.from_config(ccfg["mesh"]).as_kwargs())
     # the plastic taken away is the strip less the slits it covers (straight edges: exact up to the slits' arcs)
     strip = shapely.box(*removed[0])
     expected = strip.area - strip.intersection(_void_shapely(sheet, [])).area
@@ -48,12 +50,10 @@ def test_supercell_mesh_removes_2_w_e_H(ccfg):
 
 
 def test_supercell_strip_softens_the_cell_as_eq8_says_roughly(ccfg):
-    from kirigami.design.removal import strip_hoop
-
     recs = [supercell.solve_case(ccfg, 1.0, 0.06, c) for c in ("intact", "cell")]
     assert all(r["converged"] for r in recs)
     ccfg = {**ccfg, "removal": {**ccfg["removal"], "n_phi": 16}}
-    frame = supercell.compare(recs, ccfg)
+    frame = compare(recs, ccfg)
     r = frame.iloc[0]
     eps_e = float(strip_hoop(ccfg, 16 * 12.0 / (2 * np.pi))(r["eps_z_intact"]))
     # the strip stretches the cell far past the kirigami, towards (not past) the bare strip

@@ -6,8 +6,8 @@ run)); each ``run(args)`` returns the exit status.  Errors a user can fix
 clear line and exit with status 2.
 
 ``kirigami design --target FILE --kind axisymmetric|path --rows N --n-phi M --out DIR``
-runs the same code as the workflow's ``design`` rule
-(:func:`kirigami.design.run_design`) on a user's own target and writes the
+runs the same code as the workflow's ``design`` and ``design_figure`` rules
+(:mod:`kirigami.pipeline.design`) on a user's own target and writes the
 same outputs into ``DIR``: ``design.csv``, ``summary.json``,
 ``cut_pattern.svg``, ``shape.vtp`` and the figure ``<name>.png``/``.pdf``.
 """
@@ -15,13 +15,24 @@ same outputs into ``DIR``: ``design.csv``, ``summary.json``,
 from __future__ import annotations
 
 import argparse
+import os
+import shutil
 import sys
+import tempfile
 from pathlib import Path
 from typing import Callable
 
-from kirigami.inputs.config import ROOT, ConfigError
-from kirigami.geometry.sheet import GeometryError
+from kirigami.design.designs import Design
+from kirigami.design.optimisers import METHODS
+from kirigami.design.problems import DesignError
+from kirigami.design.settings import DesignSpec
 from kirigami.files import log_to
+from kirigami.geometry.sheet import GeometryError
+from kirigami.inputs import config as kconfig
+from kirigami.inputs.config import ROOT, ConfigError
+from kirigami.inputs.tables import TableError
+from kirigami.inputs.targets import TargetError
+from kirigami.pipeline.design import design_figure_files, design_files, design_warnings, load_design_inputs
 
 
 class UsageError(ValueError):
@@ -60,18 +71,6 @@ def _existing_file(path: str | Path | None, what: str) -> Path | None:
 # --------------------------------------------------------------------------- design
 
 
-def reach_warnings(kind: str, target_path: Path, rows: int, n_phi: int, cfg: dict, cell: Path | None,
-                   ring: Path | None) -> list[str]:
-    """:func:`kirigami.design.reach_warnings` on the files the command was given."""
-    from kirigami.design.inverse import reach_warnings as check
-    from kirigami.inputs.tables import load_cell_table, load_ring_table
-    from kirigami.inputs.targets import load_target
-
-    cells = load_cell_table(cell) if kind == "axisymmetric" else None
-    table = load_ring_table(ring, cfg["ring"]["H_over_L"], cfg["ring"]["stiff_delta1_over_L"]) if kind == "path" else None
-    return check(kind, load_target(target_path, kind), rows, n_phi, cfg, cells, table)
-
-
 def add_design_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--target", required=True, help="target CSV: 'r,z' profile (axisymmetric) or 'x,z' path, mm")
     p.add_argument("--kind", required=True, choices=["axisymmetric", "path"],
@@ -88,20 +87,15 @@ def add_design_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--log", help="log file (default: standard error)")
 
 
-def _staged_design(name: str, target: Path, args: argparse.Namespace, cfg: dict, out: Path, cell, ring):
+def _staged_design(spec: DesignSpec, target: Path, out: Path, cell, ring) -> Design:
     """Run the design into a hidden folder inside ``out`` and move its files into ``out`` only when
     all are written: an interrupted or failed design leaves the previous outputs whole and consistent."""
-    import os
-    import shutil
-    import tempfile
-
-    from kirigami.design.inverse import run_design
-
     out.mkdir(parents=True, exist_ok=True)
-    stage = Path(tempfile.mkdtemp(dir=out, prefix=f".{name}.partial."))
+    stage = Path(tempfile.mkdtemp(dir=out, prefix=f".{spec.name}.partial."))
     try:
-        design = run_design(name, target, args.kind, args.rows, args.n_phi, cfg, stage, stage / name,
-                            cell_table=cell, ring_table=ring)
+        design = design_files(spec, target, cell, ring, stage, "summary.json")
+        design_figure_files(spec.name, stage / "design.csv", stage / "summary.json", stage / f"{spec.name}.png",
+                            stage / f"{spec.name}.pdf")
         for f in sorted(stage.iterdir()):
             os.replace(f, out / f.name)
     finally:
@@ -110,9 +104,7 @@ def _staged_design(name: str, target: Path, args: argparse.Namespace, cfg: dict,
 
 
 def run_design_command(args: argparse.Namespace) -> int:
-    from kirigami.inputs import config as kconfig
-    from kirigami.design.inverse import METHODS
-
+    """``kirigami design``: check the request, warn of what the tables cannot reach, design into ``--out``."""
     cfg = kconfig.load(args.config or _default_config())
     target = _existing_file(args.target, "target file")
     tables = Path(cfg["out_dir"]) / "tables"
@@ -138,12 +130,13 @@ def run_design_command(args: argparse.Namespace) -> int:
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out {out} exists and is not a folder")
     name = args.name or target.stem
+    spec = DesignSpec.from_config(name, args.kind, args.rows, args.n_phi, cfg)
     with log_to(args.log) as log:
-        for w in reach_warnings(args.kind, target, args.rows, args.n_phi, cfg, cell, ring):
+        for w in design_warnings(spec, load_design_inputs(spec, target, cell, ring)):
             print(f"kirigami design: warning: {w}", file=sys.stderr)
             if args.log:
                 log.warning("%s", w)
-        design = _staged_design(name, target, args, cfg, out, cell, ring)
+        design = _staged_design(spec, target, out, cell, ring)
     objs = ", ".join(f"{k} {r.objective:.4g}" for k, r in design.runs.items())
     print(f"design {name}: kept {design.best}; objectives (mm): {objs}; outputs in {out}")
     return 0
@@ -168,10 +161,6 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
-    from kirigami.design.inverse import DesignError
-    from kirigami.inputs.tables import TableError
-    from kirigami.inputs.targets import TargetError
-
     try:
         return SUBCOMMANDS[args.command][1](args)
     except (UsageError, ConfigError, TargetError, TableError, DesignError, GeometryError) as e:

@@ -8,6 +8,8 @@ wildcard_constraints:
 
 
 rule cell_mesh:
+    conda:
+        "../envs/kirigami.yaml"
     output:
         temp(f"{OUT}/meshes/cell_H{{H}}_d{{d}}.npz"),
     log:
@@ -20,11 +22,13 @@ rule cell_mesh:
         mem_mb=500,
         runtime=5,
     priority: 20
-    run:
-        kw.cell_mesh(input, output, params, wildcards, log)
+    script:
+        "../scripts/cells.py"
 
 
 rule cell_point:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         f"{OUT}/meshes/cell_H{{H}}_d{{d}}.npz",
     output:
@@ -40,11 +44,13 @@ rule cell_point:
         mem_mb=1500,
         runtime=10,
     priority: 20
-    run:
-        kw.cell_point(input, output, params, wildcards, log)
+    script:
+        "../scripts/cells.py"
 
 
 rule cell_field:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         f"{OUT}/meshes/cell_H{{H}}_d{{d}}.npz",
     output:
@@ -59,11 +65,13 @@ rule cell_field:
     resources:
         mem_mb=1500,
         runtime=10,
-    run:
-        kw.cell_field(input, output, params, wildcards, log)
+    script:
+        "../scripts/cells.py"
 
 
 rule cell_table:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         expand(f"{OUT}/cells/cell_{{tag}}.json", tag=CELL_TAGS),
     output:
@@ -76,13 +84,16 @@ rule cell_table:
         mem_mb=500,
         runtime=5,
     priority: 20
-    run:
-        kw.cell_table(input, output, params, wildcards, log)
+    script:
+        "../scripts/cells.py"
 
 
 rule fig2a:
+    conda:
+        "../envs/kirigami.yaml"
     input:
-        f"{OUT}/tables/cell_strains.csv",
+        table=f"{OUT}/tables/cell_strains.csv",
+        code=plot_code("cell"),
     output:
         png=report(f"{OUT}/figures/fig2a_cell_strains.png", caption="../report/fig2a.rst", category="Unit cell (Fig. 2a)"),
         pdf=f"{OUT}/figures/fig2a_cell_strains.pdf",
@@ -93,11 +104,15 @@ rule fig2a:
     resources:
         mem_mb=500,
         runtime=5,
-    run:
-        kw.fig2a(input, output, params, wildcards, log)
+    script:
+        "../scripts/cells.py"
 
 
 rule geometry_figure:
+    conda:
+        "../envs/kirigami.yaml"
+    input:
+        code=plot_code("geometry"),
     output:
         png=report(f"{OUT}/figures/geometry.png", caption="../report/geometry.rst", category="Unit cell (Fig. 2a)"),
         pdf=f"{OUT}/figures/geometry.pdf",
@@ -110,11 +125,13 @@ rule geometry_figure:
     resources:
         mem_mb=500,
         runtime=5,
-    run:
-        kw.geometry_figure(input, output, params, wildcards, log)
+    script:
+        "../scripts/cells.py"
 
 
 rule mesh_convergence:
+    conda:
+        "../envs/kirigami.yaml"
     output:
         csv=f"{OUT}/tables/mesh_convergence.csv",
     log:
@@ -126,8 +143,8 @@ rule mesh_convergence:
     resources:
         mem_mb=3500,
         runtime=30,
-    run:
-        kw.mesh_convergence(input, output, params, wildcards, log)
+    script:
+        "../scripts/cells.py"
 
 
 ALL_TARGETS += [

@@ -4,6 +4,8 @@
 
 
 rule column_check:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         design=f"{OUT}/designs/{{name}}/design.csv",
     output:
@@ -26,11 +28,13 @@ rule column_check:
         mem_mb=7000,
         runtime=40,
     priority: 10
-    run:
-        kw.column_check(input, output, params, wildcards, log)
+    script:
+        "../scripts/column.py"
 
 
 rule design_summary:
+    conda:
+        "../envs/kirigami.yaml"
     """A design's summary.json: the design's own summary and, for a column-checked design, the check's distances."""
     input:
         summary=f"{OUT}/designs/{{name}}/design_summary.json",
@@ -44,15 +48,18 @@ rule design_summary:
     resources:
         mem_mb=300,
         runtime=5,
-    run:
-        kw.design_summary(input, output, params, wildcards, log)
+    script:
+        "../scripts/column.py"
 
 
 rule superposition_figure:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         csvs=expand(f"{OUT}/designs/{{name}}/column_check.csv", name=COLUMN_DESIGNS),
         jsons=expand(f"{OUT}/designs/{{name}}/column_check.json", name=COLUMN_DESIGNS),
         targets=[COLUMN_SPECS[n]["target"] for n in COLUMN_DESIGNS],
+        code=plot_code("column"),
     output:
         png=f"{OUT}/figures/superposition.png",
         pdf=f"{OUT}/figures/superposition.pdf",
@@ -65,8 +72,8 @@ rule superposition_figure:
     resources:
         mem_mb=500,
         runtime=5,
-    run:
-        kw.superposition_figure(input, output, params, wildcards, log)
+    script:
+        "../scripts/column.py"
 
 
 if COLUMN_DESIGNS:

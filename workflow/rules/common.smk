@@ -4,8 +4,6 @@ from pathlib import Path
 
 from snakemake.utils import validate
 from kirigami.inputs import config as kconfig
-from kirigami.files import log_to
-from kirigami.pipeline import rules as kw
 from kirigami import plots as kplots
 
 # the package's checks first (every error, one line each, field and allowed range named),
@@ -59,5 +57,5 @@ PLOTS_DIR = Path(kplots.__file__).parent
 
 
 def plot_code(*names):
-    """The plot modules a figure rule draws with, as inputs: touching one reruns that figure (and nothing upstream)."""
+    """Inputs naming the plot modules that draw a figure; editing one reruns that figure and nothing upstream."""
     return [str(PLOTS_DIR / f"{n}.py") for n in names]

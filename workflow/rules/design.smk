@@ -1,6 +1,8 @@
-# Inverse design (Eqs. 1-6): target + strain tables -> optimised rows -> design table, cut file, shape, figure.
+# Inverse design (Eqs. 1-6): target + strain tables -> optimised rows -> design table, cut file, shape; figures from those.
 
 rule design:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         unpack(design_inputs),
     output:
@@ -8,8 +10,6 @@ rule design:
         summary=f"{OUT}/designs/{{name}}/design_summary.json",
         pattern=f"{OUT}/designs/{{name}}/cut_pattern.svg",
         shape=f"{OUT}/designs/{{name}}/shape.vtp",
-        png=report(f"{OUT}/figures/{{name}}.png", caption="../report/design.rst", category="Inverse design", labels={"design": "{name}"}),
-        pdf=f"{OUT}/figures/{{name}}.pdf",
     wildcard_constraints:
         name="|".join(DESIGNS),
     log:
@@ -23,18 +23,41 @@ rule design:
         mem_mb=1000,
         runtime=60,
     priority: 10
-    run:
-        kw.design(input, output, params, wildcards, log)
+    script:
+        "../scripts/design.py"
+
+
+rule design_figure:
+    conda:
+        "../envs/kirigami.yaml"
+    input:
+        design=f"{OUT}/designs/{{name}}/design.csv",
+        summary=f"{OUT}/designs/{{name}}/design_summary.json",
+        code=plot_code("design"),
+    output:
+        png=report(f"{OUT}/figures/{{name}}.png", caption="../report/design.rst", category="Inverse design", labels={"design": "{name}"}),
+        pdf=f"{OUT}/figures/{{name}}.pdf",
+    wildcard_constraints:
+        name="|".join(DESIGNS),
+    log:
+        f"{OUT}/logs/figures/{{name}}.log",
+    benchmark:
+        f"{OUT}/benchmarks/figures/{{name}}.tsv"
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../scripts/design.py"
 
 
 rule jar_resolution:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         target=config["designs"][config["designs"]["resolution"]["design"]]["target"],
         cell_table=f"{OUT}/tables/cell_strains.csv",
     output:
         csv=f"{OUT}/tables/jar_resolution.csv",
-        png=report(f"{OUT}/figures/jar_resolution.png", caption="../report/jar_resolution.rst", category="Inverse design"),
-        pdf=f"{OUT}/figures/jar_resolution.pdf",
     log:
         f"{OUT}/logs/jar_resolution.log",
     benchmark:
@@ -44,8 +67,28 @@ rule jar_resolution:
     resources:
         mem_mb=1000,
         runtime=120,
-    run:
-        kw.jar_resolution(input, output, params, wildcards, log)
+    script:
+        "../scripts/design.py"
+
+
+rule jar_resolution_figure:
+    conda:
+        "../envs/kirigami.yaml"
+    input:
+        csv=f"{OUT}/tables/jar_resolution.csv",
+        code=plot_code("design"),
+    output:
+        png=report(f"{OUT}/figures/jar_resolution.png", caption="../report/jar_resolution.rst", category="Inverse design"),
+        pdf=f"{OUT}/figures/jar_resolution.pdf",
+    log:
+        f"{OUT}/logs/figures/jar_resolution.log",
+    benchmark:
+        f"{OUT}/benchmarks/figures/jar_resolution.tsv"
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../scripts/design.py"
 
 
 ALL_TARGETS += expand(

@@ -1,11 +1,14 @@
 # Removal strategies (Fig. 4c-d, S15-S16, S19): the squash (bulb strips, cells removed at the neck's tip, joint
-# optimisation), the calabash (strips), and the supercell FE check of Eq. 8.
+# optimisation), the calabash (strips), and the supercell FE check of Eq. 8.  Data rules write designs and
+# tables; each figure has its own rule reading them (kirigami.pipeline.removal).
 
 SUPERCELL_CASES = ["intact", "cell", "pair"]
 SUPERCELL_POINTS = [(float(h), float(d)) for h, d in config["removal"]["supercell"]["cells"]]
 
 
 rule squash:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         target=config["removal"]["squash"]["target"],
         cell_table=f"{OUT}/tables/cell_strains.csv",
@@ -19,8 +22,7 @@ rule squash:
         pattern_first=f"{OUT}/designs/squash/cut_pattern_first.svg",
         shape=f"{OUT}/designs/squash/shape.vtp",
         shape_first=f"{OUT}/designs/squash/shape_first.vtp",
-        png=f"{OUT}/figures/squash.png",
-        pdf=f"{OUT}/figures/squash.pdf",
+        figure=f"{OUT}/designs/squash/figure.json",
     log:
         f"{OUT}/logs/removal/squash.log",
     benchmark:
@@ -31,11 +33,34 @@ rule squash:
         mem_mb=1000,
         runtime=30,
     priority: 10
-    run:
-        kw.squash(input, output, params, wildcards, log)
+    script:
+        "../scripts/removal.py"
+
+
+rule squash_figure:
+    conda:
+        "../envs/kirigami.yaml"
+    input:
+        target=config["removal"]["squash"]["target"],
+        figure=f"{OUT}/designs/squash/figure.json",
+        code=plot_code("removal"),
+    output:
+        png=f"{OUT}/figures/squash.png",
+        pdf=f"{OUT}/figures/squash.pdf",
+    log:
+        f"{OUT}/logs/figures/squash.log",
+    benchmark:
+        f"{OUT}/benchmarks/figures/squash.tsv"
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../scripts/removal.py"
 
 
 rule calabash:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         target=config["removal"]["calabash"]["target"],
         cell_table=f"{OUT}/tables/cell_strains.csv",
@@ -45,8 +70,7 @@ rule calabash:
         summary=f"{OUT}/designs/calabash/design_summary.json",
         pattern=f"{OUT}/designs/calabash/cut_pattern.svg",
         shape=f"{OUT}/designs/calabash/shape.vtp",
-        png=f"{OUT}/figures/calabash.png",
-        pdf=f"{OUT}/figures/calabash.pdf",
+        figure=f"{OUT}/designs/calabash/figure.json",
     log:
         f"{OUT}/logs/removal/calabash.log",
     benchmark:
@@ -57,11 +81,34 @@ rule calabash:
         mem_mb=1000,
         runtime=30,
     priority: 10
-    run:
-        kw.calabash(input, output, params, wildcards, log)
+    script:
+        "../scripts/removal.py"
+
+
+rule calabash_figure:
+    conda:
+        "../envs/kirigami.yaml"
+    input:
+        target=config["removal"]["calabash"]["target"],
+        figure=f"{OUT}/designs/calabash/figure.json",
+        code=plot_code("removal"),
+    output:
+        png=f"{OUT}/figures/calabash.png",
+        pdf=f"{OUT}/figures/calabash.pdf",
+    log:
+        f"{OUT}/logs/figures/calabash.log",
+    benchmark:
+        f"{OUT}/benchmarks/figures/calabash.tsv"
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../scripts/removal.py"
 
 
 rule supercell_point:
+    conda:
+        "../envs/kirigami.yaml"
     output:
         f"{OUT}/supercell/H{{H}}_d{{d}}_{{case}}.json",
     wildcard_constraints:
@@ -75,17 +122,17 @@ rule supercell_point:
     resources:
         mem_mb=1500,
         runtime=10,
-    run:
-        kw.supercell_point(input, output, params, wildcards, log)
+    script:
+        "../scripts/removal.py"
 
 
 rule supercell_table:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         [f"{OUT}/supercell/H{h:.3f}_d{d:.3f}_{c}.json" for h, d in SUPERCELL_POINTS for c in SUPERCELL_CASES],
     output:
         csv=f"{OUT}/tables/supercell_removal.csv",
-        png=f"{OUT}/figures/supercell_removal.png",
-        pdf=f"{OUT}/figures/supercell_removal.pdf",
     log:
         f"{OUT}/logs/supercell_table.log",
     benchmark:
@@ -95,8 +142,28 @@ rule supercell_table:
     resources:
         mem_mb=500,
         runtime=5,
-    run:
-        kw.supercell_table(input, output, params, wildcards, log)
+    script:
+        "../scripts/removal.py"
+
+
+rule supercell_figure:
+    conda:
+        "../envs/kirigami.yaml"
+    input:
+        csv=f"{OUT}/tables/supercell_removal.csv",
+        code=plot_code("removal"),
+    output:
+        png=f"{OUT}/figures/supercell_removal.png",
+        pdf=f"{OUT}/figures/supercell_removal.pdf",
+    log:
+        f"{OUT}/logs/figures/supercell_removal.log",
+    benchmark:
+        f"{OUT}/benchmarks/figures/supercell_removal.tsv"
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../scripts/removal.py"
 
 
 ALL_TARGETS += [

@@ -1,7 +1,9 @@
 # Fig. 1e-g balloons (tables -> non-planar centre line), 3D renders of every design, provenance of the results.
+from kirigami.pipeline import render as krender
+
 BALLOONS = list(config["balloons"]["cases"])
 # every design folder some rule writes a shape.vtp into (designs, balloons, squash, calabash, ...), and extra names
-RENDER_NAMES = list(dict.fromkeys(DESIGNS + BALLOONS + kw.shape_names(workflow.rules, f"{OUT}/designs")
+RENDER_NAMES = list(dict.fromkeys(DESIGNS + BALLOONS + krender.shape_names(workflow.rules, f"{OUT}/designs")
                                   + config["render"]["extra_designs"]))
 if set(BALLOONS) & set(DESIGNS):
     raise ValueError(f"balloons.cases and designs share the name(s) {sorted(set(BALLOONS) & set(DESIGNS))}: "
@@ -9,6 +11,8 @@ if set(BALLOONS) & set(DESIGNS):
 
 
 rule balloon:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         cell_table=f"{OUT}/tables/cell_strains.csv",
         ring_table=f"{OUT}/tables/ring.csv",
@@ -28,13 +32,17 @@ rule balloon:
     resources:
         mem_mb=600,
         runtime=5,
-    run:
-        kw.balloon(input, output, params, wildcards, log)
+    script:
+        "../scripts/render.py"
 
 
 rule fig1_balloons:
+    conda:
+        "../envs/kirigami.yaml"
     input:
-        [f"{OUT}/designs/{name}/design.csv" for name in BALLOONS],
+        designs=[f"{OUT}/designs/{name}/design.csv" for name in BALLOONS],
+        summaries=[f"{OUT}/designs/{name}/summary.json" for name in BALLOONS],
+        code=plot_code("balloons"),
     output:
         png=report(f"{OUT}/figures/fig1_balloons.png", caption="../report/fig1_balloons.rst", category="Balloons (Fig. 1)"),
         pdf=f"{OUT}/figures/fig1_balloons.pdf",
@@ -45,15 +53,18 @@ rule fig1_balloons:
     resources:
         mem_mb=500,
         runtime=5,
-    run:
-        kw.fig1_balloons(input, output, params, wildcards, log)
+    script:
+        "../scripts/render.py"
 
 
 rule render:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         shape=f"{OUT}/designs/{{name}}/shape.vtp",
         pattern=f"{OUT}/designs/{{name}}/cut_pattern.svg",
         summary=f"{OUT}/designs/{{name}}/summary.json",
+        code=plot_code("render"),
     output:
         png=report(f"{OUT}/figures/render_{{name}}.png", caption="../report/render.rst", category="3D renders",
                    labels={"design": "{name}"}),
@@ -66,8 +77,8 @@ rule render:
     resources:
         mem_mb=1200,
         runtime=10,
-    run:
-        kw.render(input, output, params, wildcards, log)
+    script:
+        "../scripts/render.py"
 
 
 ALL_TARGETS += expand(f"{OUT}/designs/{{name}}/{{f}}", name=BALLOONS, f=["design.csv", "summary.json", "cut_pattern.svg", "shape.vtp"])
@@ -76,6 +87,8 @@ ALL_TARGETS += expand(f"{OUT}/figures/render_{{name}}.png", name=RENDER_NAMES)
 
 
 rule provenance:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         list(ALL_TARGETS),
     output:
@@ -87,12 +100,12 @@ rule provenance:
     params:
         out_dir=lambda wildcards, output: os.path.dirname(output.json) or ".",
         config=kconfig.as_plain(config),
-        rules=kw.rule_sections(workflow.rules, config),  # a file -> its rule -> the config sections it reads
+        rules=krender.rule_sections(workflow.rules, config),  # a file -> its rule -> the config sections it reads
     resources:
         mem_mb=300,
         runtime=5,
-    run:
-        kw.provenance(input, output, params, wildcards, log)
+    script:
+        "../scripts/render.py"
 
 
 ALL_TARGETS += [f"{OUT}/provenance.json"]

@@ -5,6 +5,8 @@ RING_TAGS = [f"{d:.3f}" for d in RING["delta1_over_L"]]
 
 
 rule ring_point:
+    conda:
+        "../envs/kirigami.yaml"
     output:
         f"{OUT}/rings/ring_d{{d}}.json",
     log:
@@ -18,11 +20,13 @@ rule ring_point:
         mem_mb=5000,
         runtime=20,
     priority: 20
-    run:
-        kw.ring_point(input, output, params, wildcards, log)
+    script:
+        "../scripts/ring.py"
 
 
 rule ring_field:
+    conda:
+        "../envs/kirigami.yaml"
     output:
         vtu=f"{OUT}/fields/ring_d{{d}}.vtu",
         json=f"{OUT}/fields/ring_d{{d}}.json",
@@ -35,18 +39,18 @@ rule ring_field:
     resources:
         mem_mb=5000,
         runtime=20,
-    run:
-        kw.ring_field(input, output, params, wildcards, log)
+    script:
+        "../scripts/ring.py"
 
 
 rule ring_table:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         rings=expand(f"{OUT}/rings/ring_d{{d}}.json", d=RING_TAGS),
         cells=f"{OUT}/tables/cell_strains.csv",
     output:
         csv=f"{OUT}/tables/ring.csv",
-        png=report(f"{OUT}/figures/fig3b_ring.png", caption="../report/fig3b_ring.rst", category="Ring (Fig. 3b)"),
-        pdf=f"{OUT}/figures/fig3b_ring.pdf",
     log:
         f"{OUT}/logs/ring_table.log",
     benchmark:
@@ -57,8 +61,28 @@ rule ring_table:
         mem_mb=500,
         runtime=5,
     priority: 20
-    run:
-        kw.ring_table(input, output, params, wildcards, log)
+    script:
+        "../scripts/ring.py"
 
 
-ALL_TARGETS += [f"{OUT}/tables/ring.csv", f"{OUT}/fields/ring_d{RING['field_for']:.3f}.vtu"]
+rule fig3b_ring:
+    conda:
+        "../envs/kirigami.yaml"
+    input:
+        table=f"{OUT}/tables/ring.csv",
+        code=plot_code("ring"),
+    output:
+        png=report(f"{OUT}/figures/fig3b_ring.png", caption="../report/fig3b_ring.rst", category="Ring (Fig. 3b)"),
+        pdf=f"{OUT}/figures/fig3b_ring.pdf",
+    log:
+        f"{OUT}/logs/figures/fig3b_ring.log",
+    benchmark:
+        f"{OUT}/benchmarks/figures/fig3b_ring.tsv"
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../scripts/ring.py"
+
+
+ALL_TARGETS += [f"{OUT}/tables/ring.csv", f"{OUT}/figures/fig3b_ring.png", f"{OUT}/fields/ring_d{RING['field_for']:.3f}.vtu"]

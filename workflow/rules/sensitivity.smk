@@ -12,6 +12,8 @@ wildcard_constraints:
 
 
 rule k_sensitivity_point:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         f"{OUT}/meshes/cell_H{{H}}_d{{d}}.npz",
     output:
@@ -26,17 +28,17 @@ rule k_sensitivity_point:
     resources:
         mem_mb=1500,
         runtime=20,
-    run:
-        kw.k_sensitivity_point(input, output, params, wildcards, log)
+    script:
+        "../scripts/sensitivity.py"
 
 
 rule k_sensitivity:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         [f"{OUT}/k_sensitivity/{law}_k{k}_{tag}.json" for law, k, tag in K_POINTS],
     output:
         csv=f"{OUT}/tables/k_sensitivity.csv",
-        png=report(f"{OUT}/figures/k_sensitivity.png", caption="../report/k_sensitivity.rst", category="Interface sensitivity"),
-        pdf=f"{OUT}/figures/k_sensitivity.pdf",
     log:
         f"{OUT}/logs/k_sensitivity.log",
     benchmark:
@@ -44,11 +46,33 @@ rule k_sensitivity:
     resources:
         mem_mb=500,
         runtime=5,
-    run:
-        kw.k_sensitivity(input, output, params, wildcards, log)
+    script:
+        "../scripts/sensitivity.py"
+
+
+rule k_sensitivity_figure:
+    conda:
+        "../envs/kirigami.yaml"
+    input:
+        table=f"{OUT}/tables/k_sensitivity.csv",
+        code=plot_code("sensitivity"),
+    output:
+        png=report(f"{OUT}/figures/k_sensitivity.png", caption="../report/k_sensitivity.rst", category="Interface sensitivity"),
+        pdf=f"{OUT}/figures/k_sensitivity.pdf",
+    log:
+        f"{OUT}/logs/figures/k_sensitivity.log",
+    benchmark:
+        f"{OUT}/benchmarks/figures/k_sensitivity.tsv"
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../scripts/sensitivity.py"
 
 
 rule k_calibration:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         f"{OUT}/meshes/cell_{CAL_TAG}.npz",
     output:
@@ -62,11 +86,13 @@ rule k_calibration:
     resources:
         mem_mb=1500,
         runtime=60,
-    run:
-        kw.k_calibration(input, output, params, wildcards, log)
+    script:
+        "../scripts/sensitivity.py"
 
 
 rule cell_point_fitted:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         mesh=f"{OUT}/meshes/cell_H{{H}}_d{{d}}.npz",
         fit=f"{OUT}/tables/k_calibration.json",
@@ -82,30 +108,50 @@ rule cell_point_fitted:
     resources:
         mem_mb=1500,
         runtime=10,
-    run:
-        kw.cell_point_fitted(input, output, params, wildcards, log)
+    script:
+        "../scripts/sensitivity.py"
 
 
 rule cell_table_fitted:
+    conda:
+        "../envs/kirigami.yaml"
     input:
         expand(f"{OUT}/cells_fitted/cell_{{tag}}.json", tag=CELL_TAGS),
     output:
         csv=f"{OUT}/tables/cell_strains_fitted.csv",
-        png=report(f"{OUT}/figures/fig2a_cell_strains_fitted.png", caption="../report/fig2a_fitted.rst", category="Interface sensitivity"),
-        pdf=f"{OUT}/figures/fig2a_cell_strains_fitted.pdf",
     log:
         f"{OUT}/logs/cell_table_fitted.log",
     benchmark:
         f"{OUT}/benchmarks/cell_table_fitted.tsv"
-    params:
-        title_suffix=" (k fitted)",
     resources:
         mem_mb=500,
         runtime=5,
-    run:
-        kw.cell_table(input, output, params, wildcards, log)
+    script:
+        "../scripts/sensitivity.py"
 
 
-ALL_TARGETS += [f"{OUT}/tables/k_sensitivity.csv"]
+rule fig2a_fitted:
+    conda:
+        "../envs/kirigami.yaml"
+    input:
+        table=f"{OUT}/tables/cell_strains_fitted.csv",
+        code=plot_code("cell"),
+    output:
+        png=report(f"{OUT}/figures/fig2a_cell_strains_fitted.png", caption="../report/fig2a_fitted.rst", category="Interface sensitivity"),
+        pdf=f"{OUT}/figures/fig2a_cell_strains_fitted.pdf",
+    log:
+        f"{OUT}/logs/figures/fig2a_fitted.log",
+    benchmark:
+        f"{OUT}/benchmarks/figures/fig2a_fitted.tsv"
+    params:
+        title_suffix=" (k fitted)",
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../scripts/sensitivity.py"
+
+
+ALL_TARGETS += [f"{OUT}/tables/k_sensitivity.csv", f"{OUT}/figures/k_sensitivity.png"]
 if CAL["enabled"]:
-    ALL_TARGETS += [f"{OUT}/tables/cell_strains_fitted.csv"]
+    ALL_TARGETS += [f"{OUT}/tables/cell_strains_fitted.csv", f"{OUT}/figures/fig2a_cell_strains_fitted.png"]

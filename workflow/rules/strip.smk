@@ -2,10 +2,10 @@
 
 
 rule strip_calibration:
+    conda:
+        "../envs/kirigami.yaml"
     output:
         json=f"{OUT}/tables/strip_calibration.json",
-        png=report(f"{OUT}/figures/strip_gent.png", caption="../report/strip_gent.rst", category="Elastomer strip (Eqs. 7-8)"),
-        pdf=f"{OUT}/figures/strip_gent.pdf",
     log:
         f"{OUT}/logs/strip_calibration.log",
     benchmark:
@@ -15,11 +15,28 @@ rule strip_calibration:
     resources:
         mem_mb=500,
         runtime=5,
-    run:
-        from kirigami.models import strip
+    script:
+        "../scripts/strip.py"
 
-        with log_to(log[0]):
-            strip.run_calibration(params.cfg, output.json, output.png, output.pdf)
+
+rule strip_gent:
+    conda:
+        "../envs/kirigami.yaml"
+    input:
+        json=f"{OUT}/tables/strip_calibration.json",
+        code=plot_code("strip"),
+    output:
+        png=report(f"{OUT}/figures/strip_gent.png", caption="../report/strip_gent.rst", category="Elastomer strip (Eqs. 7-8)"),
+        pdf=f"{OUT}/figures/strip_gent.pdf",
+    log:
+        f"{OUT}/logs/figures/strip_gent.log",
+    benchmark:
+        f"{OUT}/benchmarks/figures/strip_gent.tsv"
+    resources:
+        mem_mb=1000,
+        runtime=10,
+    script:
+        "../scripts/strip.py"
 
 
 ALL_TARGETS += [

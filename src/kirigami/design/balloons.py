@@ -55,15 +55,15 @@ from __future__ import annotations
 
 import logging
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 import pandas as pd
 import pyvista as pv
 
+from kirigami.inputs.sections import Geometry, RingSettings
+from kirigami.design.shapes import rings_to_polydata
 from kirigami.geometry.sheet import Sheet
-from kirigami.files import write_csv, write_json
-from kirigami.inputs.tables import CellTable, RingTable, file_digest, load_cell_table, load_ring_table
+from kirigami.inputs.tables import CellTable, RingTable
 
 log = logging.getLogger("kirigami")
 
@@ -114,15 +114,13 @@ def frame_path(h, dtheta, phi) -> tuple[np.ndarray, np.ndarray]:
 
 def tube(p, F, radius, n_sides: int = 48) -> pv.PolyData:
     """Closed tube through ``p (m, 3)``: at ``p_k`` the circle of ``radius_k`` spanned by ``F_k``'s ``e_1, e_2``."""
-    from kirigami.design.shapes import _rings_to_polydata
-
     p = np.asarray(p, float)
     radius = np.broadcast_to(np.asarray(radius, float), (len(p),))
     t = np.linspace(0.0, 2 * np.pi, n_sides, endpoint=False)
     e1, e2 = F[:, :, 0], F[:, :, 1]
     rings = p[:, None, :] + radius[:, None, None] * (np.cos(t)[None, :, None] * e1[:, None, :]
                                                      + np.sin(t)[None, :, None] * e2[:, None, :])
-    return _rings_to_polydata(rings, radius)
+    return rings_to_polydata(rings, radius)
 
 
 def out_of_plane(p) -> float:
@@ -201,11 +199,11 @@ class Balloon:
     def shape(self, n_sides: int = 48) -> pv.PolyData:
         return tube(self.p, self.F, np.r_[self.radius[0], self.radius], n_sides)
 
-    def sheet(self, geometry: dict) -> Sheet:
+    def sheet(self, geometry: Geometry) -> Sheet:
         d1 = np.full((self.n_rows, self.n_phi), self.delta1_over_L * self.L)
         rows = np.flatnonzero(self.columns >= 0)
         d1[rows, self.columns[rows]] = self.stiff_delta1_over_L * self.L
-        return Sheet(L=self.L, b=geometry["slit_width_mm"], delta2=geometry["delta2_over_L"] * self.L,
+        return Sheet(L=self.L, b=geometry.slit_width_mm, delta2=geometry.delta2_over_L * self.L,
                      H=np.full(self.n_rows, self.H), delta1=d1)
 
     def rows(self) -> pd.DataFrame:
@@ -246,12 +244,27 @@ def ring_row(ring: RingTable, d: float) -> tuple[float, float]:
     return eps_z, dtheta
 
 
-def build_balloon(name: str, case: dict, cfg: dict, cells: CellTable, ring: RingTable | None) -> Balloon:
+@dataclass(frozen=True)
+class BalloonSettings:
+    """The ``balloons`` section (rows, soft cells' ``delta1/L``) with the ``geometry`` and ``ring`` it reads."""
+
+    rows: int
+    delta1_over_L: float
+    geometry: Geometry
+    ring: RingSettings
+
+    @classmethod
+    def from_config(cls, cfg: dict) -> BalloonSettings:
+        """From the ``balloons``, ``geometry`` and ``ring`` sections of ``cfg``."""
+        return cls(int(cfg["balloons"]["rows"]), float(cfg["balloons"]["delta1_over_L"]),
+                   Geometry.from_config(cfg["geometry"]), RingSettings.from_config(cfg["ring"]))
+
+
+def build_balloon(name: str, case: dict, settings: BalloonSettings, cells: CellTable, ring: RingTable | None) -> Balloon:
     """The balloon ``case`` of the ``balloons`` config section, from the tables."""
-    bc, rc = cfg["balloons"], cfg["ring"]
-    L = cfg["geometry"]["L_mm"]
-    n, n_phi = int(bc["rows"]), int(rc["n_cells"])
-    H_over_L, d = float(rc["H_over_L"]), float(case.get("delta1_over_L", bc["delta1_over_L"]))
+    L = settings.geometry.L_mm
+    n, n_phi = settings.rows, settings.ring.n_cells
+    H_over_L, d = settings.ring.H_over_L, float(case.get("delta1_over_L", settings.delta1_over_L))
     cols = stiff_columns(case, n, n_phi)
     ez_cell, ep_cell = (float(np.ravel(v)[0]) for v in cells.strains(H_over_L, d))
     if not (np.isfinite(ez_cell) and np.isfinite(ep_cell)):
@@ -267,7 +280,7 @@ def build_balloon(name: str, case: dict, cfg: dict, cells: CellTable, ring: Ring
         eps_z[stiff], dtheta[stiff] = ez_ring, dth
     phi = 2.0 * np.pi * np.maximum(cols, 0) / n_phi
     p, F = frame_path(H_over_L * L * (1.0 + eps_z), dtheta, phi)
-    b = Balloon(name, n_phi, L, H_over_L * L, d, float(rc["stiff_delta1_over_L"]), cols, eps_z,
+    b = Balloon(name, n_phi, L, H_over_L * L, d, settings.ring.stiff_delta1_over_L, cols, eps_z,
                 np.full(n, ep_cell), dtheta, p, F)
     m = b.measures()
     log.info("balloon %s: %d rows x %d cells, delta1/L %g, stiff columns %s: length %.4g mm, bending %.4g rad, "
@@ -276,29 +289,11 @@ def build_balloon(name: str, case: dict, cfg: dict, cells: CellTable, ring: Ring
     return b
 
 
-def run_balloon(name: str, cfg: dict, cell_table, ring_table, out_dir) -> Balloon:
-    """Predict balloon ``name`` and write ``design.csv``, ``summary.json``, ``cut_pattern.svg``, ``shape.vtp``."""
-    from kirigami.geometry import cut_file as pattern
-    from kirigami.design import shapes as shape
-
-    case = cfg["balloons"]["cases"][name]
-    cells = load_cell_table(cell_table)
-    ring = load_ring_table(ring_table, cfg["ring"]["H_over_L"], cfg["ring"]["stiff_delta1_over_L"])
-    b = build_balloon(name, case, cfg, cells, ring)
-    out_dir = Path(out_dir)
-    write_csv(out_dir / "design.csv", b.rows())
-    sheet = b.sheet(cfg["geometry"])
-    n_slits = pattern.write_svg(sheet, out_dir / "cut_pattern.svg", title=f"kirigami sheet of balloon {name}")
-    shape.save(b.shape(), out_dir / "shape.vtp")
-    Pbar = cfg["load"]["Pbar_N_per_mm"]
-    write_json(out_dir / "summary.json", {
-        "name": name, "kind": "balloon", "figure": case.get("figure", ""), "n_rows": b.n_rows, "n_phi": b.n_phi,
-        "R_mm": b.R, "Pbar_N_per_mm": Pbar, "P_kPa": 1000.0 * Pbar / b.R, "H_over_L": b.H / b.L,
+def balloon_summary(b: Balloon, case: dict, Pbar_N_per_mm: float) -> dict:
+    """The summary.json record of a balloon (the pipeline adds its tables and cut pattern)."""
+    return {
+        "name": b.name, "kind": "balloon", "figure": case.get("figure", ""), "n_rows": b.n_rows, "n_phi": b.n_phi,
+        "R_mm": b.R, "Pbar_N_per_mm": Pbar_N_per_mm, "P_kPa": 1000.0 * Pbar_N_per_mm / b.R, "H_over_L": b.H / b.L,
         "delta1_over_L": b.delta1_over_L, "stiff_delta1_over_L": b.stiff_delta1_over_L,
         "stiff_columns": b.columns.tolist(), "case": case, "measures": b.measures(),
-        "tables": {"cell": {"path": str(cell_table), "sha256": file_digest(cell_table)},
-                   "ring": {"path": str(ring_table), "sha256": file_digest(ring_table)}},
-        "cut_pattern": {"slits": n_slits, "width_mm": sheet.width, "height_mm": sheet.height},
-        "centre_line": "non-planar frame model (kirigami.balloon.frame_path)"})
-    return b
-
+        "centre_line": "non-planar frame model (kirigami.balloon.frame_path)"}

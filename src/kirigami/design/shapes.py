@@ -8,20 +8,16 @@
   ``x-z`` plane (``y = 0``), circular sections normal to the line, radius per
   point (the row's ``R (1 + eps_phi)``), capped at both ends.
 
-Both carry the point array ``radius`` (mm) for colouring.
+Both carry the point array ``radius`` (mm) for colouring.  Built, not saved (the pipeline saves).
 """
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import numpy as np
 import pyvista as pv
 
-from kirigami.files import atomic_path
 
-
-def _rings_to_polydata(rings: np.ndarray, radius: np.ndarray) -> pv.PolyData:
+def rings_to_polydata(rings: np.ndarray, radius: np.ndarray) -> pv.PolyData:
     """``rings[k, j]``: point ``j`` of section ``k``; quads between sections, n-gon caps."""
     n_sec, n_ang, _ = rings.shape
     pts = rings.reshape(-1, 3)
@@ -42,7 +38,7 @@ def revolution_surface(r, z, n_theta: int = 72) -> pv.PolyData:
     r, z = np.asarray(r, float), np.asarray(z, float)
     t = np.linspace(0.0, 2 * np.pi, n_theta, endpoint=False)
     rings = np.stack([r[:, None] * np.cos(t), r[:, None] * np.sin(t), np.repeat(z[:, None], n_theta, 1)], axis=-1)
-    return _rings_to_polydata(rings, r)
+    return rings_to_polydata(rings, r)
 
 
 def axisymmetric_shape(r_rows, z_rows, z_top: float, n_theta: int = 72) -> pv.PolyData:
@@ -64,7 +60,7 @@ def tube_surface(x, z, radius, n_sides: int = 48) -> pv.PolyData:
     t = np.linspace(0.0, 2 * np.pi, n_sides, endpoint=False)
     rings = c[:, None, :] + radius[:, None, None] * (np.cos(t)[None, :, None] * nrm[:, None, :]
                                                      + np.sin(t)[None, :, None] * e_y[None, None, :])
-    return _rings_to_polydata(rings, radius)
+    return rings_to_polydata(rings, radius)
 
 
 def path_shape(x_rows, z_rows, radius_rows, n_sides: int = 48) -> pv.PolyData:
@@ -73,9 +69,3 @@ def path_shape(x_rows, z_rows, radius_rows, n_sides: int = 48) -> pv.PolyData:
     z = np.r_[0.0, np.asarray(z_rows, float)]
     radius_rows = np.asarray(radius_rows, float)
     return tube_surface(x, z, np.r_[radius_rows[0], radius_rows], n_sides)
-
-
-def save(mesh: pv.PolyData, path: str | Path) -> None:
-    """Write ``mesh`` (``.vtp``) atomically."""
-    with atomic_path(path) as tmp:
-        mesh.save(tmp)

@@ -25,6 +25,7 @@ from typing import Callable
 import numpy as np
 import scipy.sparse as sp
 import skfem
+from scipy.sparse import _sparsetools  # the counting sort behind coo -> csr, without its summing
 
 
 @dataclass
@@ -258,8 +259,6 @@ def sparsity_pattern(element_unknowns: list[np.ndarray], n: int):
     entry's number, a per-row sort brings equal ``(row, column)`` pairs
     together, and each run of equals is one nonzero.
     """
-    from scipy.sparse import _sparsetools  # the counting sort behind coo -> csr, without its summing
-
     rows, cols, weights = [], [], []
     for idx in element_unknowns:
         u = np.minimum(idx, n).astype(np.int32)

@@ -13,6 +13,7 @@ this project's meshes are in the README and ``benchmarks/``.
 
 from __future__ import annotations
 
+import ctypes
 import time
 
 import numpy as np
@@ -72,8 +73,6 @@ class Pardiso:
         self._data = None
 
     def _call(self, phase: int, data: np.ndarray, b: np.ndarray | None = None) -> np.ndarray:
-        import ctypes
-
         b = np.zeros(self.n) if b is None else np.ascontiguousarray(b, dtype=float)
         x = np.zeros_like(b)
         error = ctypes.c_int32(0)

@@ -16,10 +16,14 @@ outline (polygon, tips as polylines) where the sheet's edge cuts it.  The
 sheet's outline is a separate path.  *Removed regions* (cells or strips cut
 out of the sheet, a later design step) are rectangles passed as ``removed``:
 each is drawn as a cut outline and slits are clipped out of it.
+
+:func:`read_cut_file` reads such a file back (sheet size, each slit's centre segment, the removed
+outlines), as the 3D renders draw it: what is drawn is what is cut.
 """
 
 from __future__ import annotations
 
+import re
 import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Sequence
@@ -36,6 +40,11 @@ CUT_STROKE = "#ff0000"       # slits and removed regions: cut
 OUTLINE_STROKE = "#0000ff"   # the sheet's outline: cut last
 STROKE_MM = 0.05
 TOL = 1e-9
+NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
+
+
+class CutFileError(ValueError):
+    """A cut file that cannot be read back; the message names it."""
 
 
 def _fmt(v: float) -> str:
@@ -130,3 +139,56 @@ def write_svg(sheet: Sheet, path: str | Path, removed: Sequence[tuple[float, flo
     with atomic_path(path) as tmp:
         tree.write(tmp, encoding="utf-8", xml_declaration=True)
     return len(paths)
+
+
+# --------------------------------------------------------------------------- reading it back
+
+
+def path_points(d: str) -> np.ndarray:
+    """The end points of every command of an SVG path of ``M, L, A, Z`` (absolute), ``(k, 2)``."""
+    pts = []
+    for cmd, args in re.findall(r"([MLAZmlaz])([^MLAZmlaz]*)", d):
+        v = [float(s) for s in NUMBER.findall(args)]
+        if cmd in "ML":
+            pts += [(v[i], v[i + 1]) for i in range(0, len(v) - 1, 2)]
+        elif cmd == "A":
+            pts += [(v[i + 5], v[i + 6]) for i in range(0, len(v) - 6, 7)]
+        elif cmd in "mla":
+            raise CutFileError(f"relative SVG command {cmd!r}: the cut files are written with absolute ones")
+    return np.asarray(pts, dtype=float).reshape(-1, 2)
+
+
+def read_cut_file(path) -> dict:
+    """Sheet size and cuts of a ``cut_pattern.svg`` in sheet coordinates (mm, ``y`` up from the bottom).
+
+    Returns ``{"width", "height", "slits": (n, 2, 2) centre segments, "removed": [polygons (k, 2)]}``.
+    """
+    path = Path(path)
+    try:
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, OSError) as e:
+        raise CutFileError(f"cut file {path}: {e}") from None
+    view = [float(v) for v in root.get("viewBox", "").split()]
+    if len(view) != 4:
+        raise CutFileError(f"cut file {path} has no viewBox (the sheet's size in mm)")
+    W, Ht = view[2], view[3]
+    slits, removed = [], []
+    for el in root.iter(f"{{{SVG_NS}}}path"):
+        cls = el.get("class", "")
+        if cls not in ("slit", "removed"):
+            continue
+        pts = path_points(el.get("d", ""))
+        if len(pts) < 2:
+            continue
+        pts = np.column_stack([pts[:, 0], Ht - pts[:, 1]])
+        if cls == "removed":
+            removed.append(pts)
+            continue
+        pts = np.unique(np.round(pts, 6), axis=0)  # a closed path repeats its first point
+        c = pts.mean(axis=0)
+        axis = np.linalg.svd(pts - c, full_matrices=False)[2][0]
+        normal = np.array([-axis[1], axis[0]])
+        s, t = (pts - c) @ axis, (pts - c) @ normal
+        c = c + 0.5 * (t.min() + t.max()) * normal  # the middle of the outline across the slit
+        slits.append(np.clip([c + s.min() * axis, c + s.max() * axis], 0.0, [W, Ht]))
+    return {"width": W, "height": Ht, "slits": np.asarray(slits, float).reshape(-1, 2, 2), "removed": removed}

@@ -15,14 +15,16 @@ from __future__ import annotations
 
 import logging
 import time
+from dataclasses import dataclass
 
 import numpy as np
+import pandas as pd
 
-from kirigami.inputs import config as kconfig
-from kirigami.geometry import sheet as geometry
 from kirigami.fem import linsolve
-from kirigami.files import write_json
 from kirigami.fem.newton import NewtonSettings, solve_path
+from kirigami.geometry.mesh import MeshSizes, mesh_sheet
+from kirigami.geometry.sheet import unit_cell
+from kirigami.inputs.config import cell_params_mm
 from kirigami.models.sheet import Materials, SheetProblem, affine_kinematics
 
 log = logging.getLogger("kirigami")
@@ -48,18 +50,22 @@ def cylinder_pressure(Pbar: float, width: float, height: float):
     return external
 
 
-def mesh_sizes(cfg: dict) -> dict:
-    m = cfg["mesh"]
-    return {"size_slit": m["size_slit_mm"], "size_panel": m["size_panel_mm"], "size_hinge": m["size_hinge_mm"]}
+def build_mesh(cfg: dict, H_over_L: float, d1_over_L: float, sizes: MeshSizes | None = None):
+    """The periodic gmsh mesh of the cell ``(H/L, delta1/L)``, by default with the sizes of ``cfg["mesh"]``."""
+    p = cell_params_mm(cfg, H_over_L, d1_over_L)
+    sheet = unit_cell(p["L"], p["H"], p["delta1"], p["delta2"], p["b"])
+    sizes = sizes or MeshSizes.from_config(cfg["mesh"])
+    return mesh_sheet(sheet, periodic_y=True, **sizes.as_kwargs())
 
 
-def build_mesh(cfg: dict, H_over_L: float, d1_over_L: float):
-    """The periodic gmsh mesh of the cell ``(H/L, delta1/L)``."""
-    from kirigami.geometry.mesh import mesh_sheet
-
-    p = kconfig.cell_params_mm(cfg, H_over_L, d1_over_L)
-    sheet = geometry.unit_cell(p["L"], p["H"], p["delta1"], p["delta2"], p["b"])
-    return mesh_sheet(sheet, periodic_y=True, **mesh_sizes(cfg))
+def with_interface(cfg: dict, law: str | None = None, k_factor: float | None = None) -> dict:
+    """``cfg`` with the interface law and/or k factor replaced."""
+    iface = dict(cfg["interface"])
+    if law is not None:
+        iface["law"] = law
+    if k_factor is not None:
+        iface["k_factor"] = float(k_factor)
+    return {**cfg, "interface": iface}
 
 
 def cell_problem(cfg: dict, sheet_mesh) -> SheetProblem:
@@ -69,12 +75,26 @@ def cell_problem(cfg: dict, sheet_mesh) -> SheetProblem:
 
 
 def strains(problem: SheetProblem, z: np.ndarray) -> dict[str, float]:
+    """``eps_phi = lam_phi - 1``, ``gamma`` and ``eps_z = lam_z - 1`` of the state ``z``."""
     m = problem.m(z)
     return {"eps_phi": float(m[0] - 1.0), "gamma": float(m[1]), "eps_z": float(m[2] - 1.0)}
 
 
-def inflate(cfg: dict, problem: SheetProblem, describe, header: dict, setup_s: float, vtu_path=None) -> dict:
-    """Ramp the load to ``Pbar`` on ``problem``: the record a sweep point writes.
+@dataclass(frozen=True)
+class Solved:
+    """A sweep point's ``record``, its ``problem`` and final state ``z`` (for the nodal fields of a VTU)."""
+
+    record: dict
+    problem: SheetProblem
+    z: np.ndarray
+
+    def nodal_fields(self) -> dict[str, np.ndarray]:
+        """Displacements of the plastic and the elastomer at the mesh vertices (:meth:`SheetProblem.nodal_fields`)."""
+        return self.problem.nodal_fields(self.z)
+
+
+def inflate_state(cfg: dict, problem: SheetProblem, describe, header: dict, setup_s: float) -> Solved:
+    """Ramp the load to ``Pbar`` on ``problem``: the record a sweep point writes, with the final state.
 
     ``header`` (the point's parameters) first, then the outcome (``converged``,
     ``reason``, ``load_reached``), the cost, the whole load path with the
@@ -105,49 +125,44 @@ def inflate(cfg: dict, problem: SheetProblem, describe, header: dict, setup_s: f
     record.update(describe(path.z) if path.converged else dict.fromkeys(keys))
     if not path.converged:
         log.info("%s FAILED: %s", header, path.reason)
-    if vtu_path is not None:
-        problem.write_vtu(path.z, vtu_path)
-    return record
+    return Solved(record, problem, path.z)
 
 
-def solve_cell(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh=None, vtu_path=None) -> dict:
-    """Inflate one cell to ``Pbar``; the result record of the database (strains, path, cost)."""
+def inflate(cfg: dict, problem: SheetProblem, describe, header: dict, setup_s: float) -> dict:
+    """The record of :func:`inflate_state` (the state dropped)."""
+    return inflate_state(cfg, problem, describe, header, setup_s).record
+
+
+def solve_cell_state(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh=None) -> Solved:
+    """Inflate one cell to ``Pbar``: the record of the database (strains, path, cost) and the final state."""
     t0 = time.perf_counter()
     if sheet_mesh is None:
         sheet_mesh = build_mesh(cfg, H_over_L, d1_over_L)
     problem = cell_problem(cfg, sheet_mesh)
     log.info("cell H/L=%.3f delta1/L=%.3f: %d unknowns, %d triangles", H_over_L, d1_over_L, problem.n, sheet_mesh.mesh.t.shape[1])
     header = {"H_over_L": H_over_L, "delta1_over_L": d1_over_L}
-    return inflate(cfg, problem, lambda z: strains(problem, z), header, time.perf_counter() - t0, vtu_path)
+    return inflate_state(cfg, problem, lambda z: strains(problem, z), header, time.perf_counter() - t0)
 
 
-def run_point(cfg: dict, H_over_L: float, d1_over_L: float, mesh_path, out_json, vtu_path=None, k_factor=None) -> dict:
-    """Workflow entry: solve one grid point on its saved mesh and write its record atomically.
+def solve_cell(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh=None) -> dict:
+    """Inflate one cell to ``Pbar``; the result record of the database (strains, path, cost)."""
+    return solve_cell_state(cfg, H_over_L, d1_over_L, sheet_mesh).record
 
-    ``k_factor`` (if given) replaces ``interface.k_factor`` (the calibrated database).
-    A point that does not converge is written with ``converged = false`` and null
-    strains, never as a number.
+
+def point_state(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh) -> Solved:
+    """One grid point of a sweep on its mesh: :func:`solve_cell_state` with the interface and elastomer named.
+
+    A point that does not converge has ``converged = false`` and null strains, never a number.
     """
-    from kirigami.geometry.mesh import load_mesh
-
-    if k_factor is not None:
-        cfg = {**cfg, "interface": {**cfg["interface"], "k_factor": float(k_factor)}}
-    record = solve_cell(cfg, H_over_L, d1_over_L, sheet_mesh=load_mesh(mesh_path), vtu_path=vtu_path)
-    record["k_factor"] = cfg["interface"]["k_factor"]
-    record["interface_law"] = cfg["interface"]["law"]
-    record["elastomer_model"] = cfg["elastomer"]["model"]
-    write_json(out_json, record)
-    return record
+    solved = solve_cell_state(cfg, H_over_L, d1_over_L, sheet_mesh=sheet_mesh)
+    solved.record["k_factor"] = cfg["interface"]["k_factor"]
+    solved.record["interface_law"] = cfg["interface"]["law"]
+    solved.record["elastomer_model"] = cfg["elastomer"]["model"]
+    return solved
 
 
-def gather_table(records: list[dict], out_csv):
+def gather_table(records: list[dict]) -> pd.DataFrame:
     """The cell database: one line per grid point, sorted by ``(H/L, delta1/L)``."""
-    import pandas as pd
-
-    from kirigami.files import write_csv
-
     cols = ["H_over_L", "delta1_over_L", "eps_z", "eps_phi", "gamma", "converged", "reason", "load_reached",
             "newton_iterations", "load_steps", "cutbacks", "unknowns", "k_factor", "interface_law", "elastomer_model"]
-    frame = pd.DataFrame([{c: r.get(c) for c in cols} for r in records]).sort_values(["H_over_L", "delta1_over_L"])
-    write_csv(out_csv, frame)
-    return frame
+    return pd.DataFrame([{c: r.get(c) for c in cols} for r in records]).sort_values(["H_over_L", "delta1_over_L"])

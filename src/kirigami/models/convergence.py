@@ -7,23 +7,14 @@ which default is converged (DESIGN.md: under 1 % on refinement).
 
 from __future__ import annotations
 
-import copy
 import logging
 
 import pandas as pd
 
+from kirigami.geometry.mesh import MeshSizes
 from kirigami.models import cell
-from kirigami.files import write_csv
 
 log = logging.getLogger("kirigami")
-
-
-def scaled(cfg: dict, factor: float) -> dict:
-    """``cfg`` with every mesh size times ``factor``."""
-    out = copy.deepcopy(cfg)
-    for k in ("size_slit_mm", "size_panel_mm", "size_hinge_mm"):
-        out["mesh"][k] = cfg["mesh"][k] * factor
-    return out
 
 
 def study(cfg: dict, cells: list[tuple[float, float]], factors: list[float]) -> pd.DataFrame:
@@ -32,7 +23,8 @@ def study(cfg: dict, cells: list[tuple[float, float]], factors: list[float]) -> 
     for H, d in cells:
         for f in sorted(factors, reverse=True):
             log.info("mesh factor %.3g on cell H/L=%.3f delta1/L=%.3f", f, H, d)
-            rec = cell.solve_cell(scaled(cfg, f), H, d)
+            sm = cell.build_mesh(cfg, H, d, MeshSizes.from_config(cfg["mesh"], f))
+            rec = cell.solve_cell(cfg, H, d, sheet_mesh=sm)
             rows.append({"H_over_L": H, "delta1_over_L": d, "size_factor": f, "eps_phi": rec["eps_phi"], "eps_z": rec["eps_z"],
                          "converged": rec["converged"], "unknowns": rec["unknowns"], "triangles": rec["triangles"],
                          "newton_iterations": rec["newton_iterations"], "solve_s": rec["solve_s"]})
@@ -42,10 +34,4 @@ def study(cfg: dict, cells: list[tuple[float, float]], factors: list[float]) -> 
         ref = finest.set_index(["H_over_L", "delta1_over_L"])[key]
         frame[f"rel_{key}"] = [(getattr(r, key) - ref[(r.H_over_L, r.delta1_over_L)]) / ref[(r.H_over_L, r.delta1_over_L)]
                                if r.converged else float("nan") for r in frame.itertuples()]
-    return frame
-
-
-def run(cfg: dict, cells, factors, out_csv) -> pd.DataFrame:
-    frame = study(cfg, [tuple(c) for c in cells], list(factors))
-    write_csv(out_csv, frame)
     return frame

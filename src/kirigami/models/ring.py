@@ -23,12 +23,15 @@ from __future__ import annotations
 
 import logging
 import time
+from dataclasses import dataclass
 
 import numpy as np
+import pandas as pd
 
 from kirigami.geometry import sheet as geometry
-from kirigami.models.cell import cylinder_pressure, inflate, mesh_sizes
-from kirigami.files import write_json
+from kirigami.geometry.mesh import MeshSizes, mesh_sheet
+from kirigami.models.cell import Solved, cylinder_pressure, inflate_state
+from kirigami.inputs.sections import RingSettings
 from kirigami.models.sheet import Materials, SheetProblem, affine_kinematics
 
 log = logging.getLogger("kirigami")
@@ -36,13 +39,14 @@ log = logging.getLogger("kirigami")
 
 def ring_sheet(cfg: dict, d1_over_L: float, stiff_at: int = 0, n_cells: int | None = None,
                stiff_d1_over_L: float | None = None, H_over_L: float | None = None) -> geometry.Sheet:
-    """The unrolled ring: cell ``stiff_at`` stiff, the rest with ``delta1/L = d``."""
-    r, g = cfg["ring"], cfg["geometry"]
+    """The unrolled ring: cell ``stiff_at`` stiff, the rest with ``delta1/L = d``; the keywords replace
+    the ``ring`` section's ``n_cells``, ``stiff_delta1_over_L`` and ``H_over_L``."""
+    r, g = RingSettings.from_config(cfg["ring"]), cfg["geometry"]
     L = g["L_mm"]
-    n = n_cells or r["n_cells"]
+    n = n_cells or r.n_cells
     d1 = np.full(n, d1_over_L * L)
-    d1[stiff_at % n] = (stiff_d1_over_L if stiff_d1_over_L is not None else r["stiff_delta1_over_L"]) * L
-    H = (H_over_L or r["H_over_L"]) * L
+    d1[stiff_at % n] = (stiff_d1_over_L if stiff_d1_over_L is not None else r.stiff_delta1_over_L) * L
+    H = (H_over_L or r.H_over_L) * L
     return geometry.Sheet(L=L, b=g["slit_width_mm"], delta2=g["delta2_over_L"] * L, H=np.array([H]), delta1=d1[None, :])
 
 
@@ -73,43 +77,35 @@ def ring_problem(cfg: dict, sheet_mesh, sheet: geometry.Sheet) -> SheetProblem:
 
 
 def ring_strains(problem: SheetProblem, sheet: geometry.Sheet, z: np.ndarray) -> dict[str, float]:
+    """Mean ``eps_phi``, ``eps_z``, ``gamma`` and the bending ``dtheta = -a / (R lam_phi)``, ``R = n L / 2 pi``."""
     lam_phi, gamma, lam_z, a = problem.m(z)
     R = sheet.width / (2.0 * np.pi)
     return {"eps_phi": float(lam_phi - 1), "eps_z": float(lam_z - 1), "gamma": float(gamma), "dtheta_rad": float(-a / (R * lam_phi))}
 
 
-def solve_ring(cfg: dict, d1_over_L: float, stiff_at: int = 0, vtu_path=None, **sheet_kw) -> dict:
-    """Inflate the ring to ``Pbar``; the record of the ring table (strains, bending, path, cost)."""
-    from kirigami.geometry.mesh import mesh_sheet
-
+def solve_ring_state(cfg: dict, d1_over_L: float, stiff_at: int = 0, **sheet_kw) -> Solved:
+    """Inflate the ring to ``Pbar``: the record of the ring table (strains, bending, path, cost) and the final state."""
     t0 = time.perf_counter()
     sheet = ring_sheet(cfg, d1_over_L, stiff_at=stiff_at, **sheet_kw)
-    sm = mesh_sheet(sheet, periodic_y=True, **mesh_sizes(cfg))
+    sm = mesh_sheet(sheet, periodic_y=True, **MeshSizes.from_config(cfg["mesh"]).as_kwargs())
     problem = ring_problem(cfg, sm, sheet)
     log.info("ring d=%.3f stiff cell %d: %d unknowns, %d triangles", d1_over_L, stiff_at, problem.n, sm.mesh.t.shape[1])
     header = {"delta1_over_L": d1_over_L, "stiff_cell": stiff_at}
-    return inflate(cfg, problem, lambda z: ring_strains(problem, sheet, z), header, time.perf_counter() - t0, vtu_path)
+    return inflate_state(cfg, problem, lambda z: ring_strains(problem, sheet, z), header, time.perf_counter() - t0)
 
 
-def run_point(cfg: dict, d1_over_L: float, out_json, vtu_path=None) -> dict:
-    """Workflow entry: one ring solve, its record written atomically."""
-    record = solve_ring(cfg, d1_over_L, vtu_path=vtu_path)
-    write_json(out_json, record)
-    return record
+def solve_ring(cfg: dict, d1_over_L: float, stiff_at: int = 0, **sheet_kw) -> dict:
+    """Inflate the ring to ``Pbar``; the record of the ring table (strains, bending, path, cost)."""
+    return solve_ring_state(cfg, d1_over_L, stiff_at, **sheet_kw).record
 
 
-def gather_table(records: list[dict], cell_table_csv, H_over_L: float, out_csv):
+def gather_table(records: list[dict], cells: pd.DataFrame, H_over_L: float) -> pd.DataFrame:
     """The ring table, with the unit cell's ``eps_z`` at the same ``d`` (H/L of the ring) beside it.
 
-    The cell value is read off the cell database (linear in ``delta1/L`` along
+    The cell value is read off the cell database ``cells`` (linear in ``delta1/L`` along
     the ring's ``H/L`` row; NaN where that row is not in the database or the
     cell did not converge), and ``eps_z_ring_over_cell`` shows the coupling.
     """
-    import pandas as pd
-
-    from kirigami.files import write_csv
-
-    cells = pd.read_csv(cell_table_csv)
     row = cells[np.isclose(cells.H_over_L, H_over_L) & cells.converged.astype(bool)].sort_values("delta1_over_L")
     cols = ["delta1_over_L", "eps_z", "eps_phi", "dtheta_rad", "gamma", "converged", "reason", "newton_iterations", "unknowns"]
     frame = pd.DataFrame([{c: r.get(c) for c in cols} for r in records]).sort_values("delta1_over_L")
@@ -118,5 +114,4 @@ def gather_table(records: list[dict], cell_table_csv, H_over_L: float, out_csv):
     else:
         frame["eps_z_cell"] = np.nan
     frame["eps_z_ring_over_cell"] = frame.eps_z / frame.eps_z_cell
-    write_csv(out_csv, frame)
     return frame

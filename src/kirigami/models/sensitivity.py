@@ -17,44 +17,25 @@ import pandas as pd
 from scipy.optimize import brentq
 
 from kirigami.models import cell
-from kirigami.files import write_csv, write_json
 
 log = logging.getLogger("kirigami")
 
 
-def with_interface(cfg: dict, law: str | None = None, k_factor: float | None = None) -> dict:
-    """``cfg`` with the interface law and/or k factor replaced."""
-    iface = dict(cfg["interface"])
-    if law is not None:
-        iface["law"] = law
-    if k_factor is not None:
-        iface["k_factor"] = float(k_factor)
-    return {**cfg, "interface": iface}
-
-
-def sensitivity_point(cfg: dict, H_over_L: float, d1_over_L: float, law: str, k_factor: float, mesh_path, out_json) -> dict:
-    """One cell at one ``(law, k factor)``: the cell record, written atomically."""
-    return cell.run_point(with_interface(cfg, law, k_factor), H_over_L, d1_over_L, mesh_path, out_json)
-
-
-def sensitivity_table(records: list[dict], out_csv) -> pd.DataFrame:
+def sensitivity_table(records: list[dict]) -> pd.DataFrame:
+    """One line per ``(cell, interface law, k factor)`` of the sensitivity study, sorted so."""
     cols = ["H_over_L", "delta1_over_L", "interface_law", "k_factor", "eps_phi", "eps_z", "converged", "reason"]
     frame = pd.DataFrame([{c: r.get(c) for c in cols} for r in records])
-    frame = frame.sort_values(["H_over_L", "delta1_over_L", "interface_law", "k_factor"])
-    write_csv(out_csv, frame)
-    return frame
+    return frame.sort_values(["H_over_L", "delta1_over_L", "interface_law", "k_factor"])
 
 
-def fit_k_factor(cfg: dict, mesh_path, out_json) -> dict:
-    """The k factor giving the paper's ``eps_phi`` at the calibration cell (Brent on ``log10 k``)."""
-    from kirigami.geometry.mesh import load_mesh
-
+def fit_k_factor(cfg: dict, sheet_mesh) -> dict:
+    """The k factor giving the paper's ``eps_phi`` at the calibration cell (Brent on ``log10 k``), on its mesh."""
     cal = cfg["calibration"]
-    sm = load_mesh(mesh_path)
     evaluations = []
 
     def mismatch(log_k: float) -> float:
-        rec = cell.solve_cell(with_interface(cfg, k_factor=10.0**log_k), cal["H_over_L"], cal["delta1_over_L"], sheet_mesh=sm)
+        rec = cell.solve_cell(cell.with_interface(cfg, k_factor=10.0**log_k), cal["H_over_L"], cal["delta1_over_L"],
+                              sheet_mesh=sheet_mesh)
         if not rec["converged"]:
             raise RuntimeError(f"calibration cell did not converge at k factor {10**log_k:.4g}: {rec['reason']}")
         evaluations.append({"k_factor": 10.0**log_k, "eps_phi": rec["eps_phi"], "eps_z": rec["eps_z"]})
@@ -70,5 +51,4 @@ def fit_k_factor(cfg: dict, mesh_path, out_json) -> dict:
         log_k = brentq(mismatch, lo, hi, xtol=1e-3)
         result = {"fitted": True, "k_factor": 10.0**log_k, "evaluations": evaluations}
     result.update({"target": cal, "interface_law": cfg["interface"]["law"]})
-    write_json(out_json, result)
     return result

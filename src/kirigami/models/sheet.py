@@ -25,7 +25,6 @@ from typing import Callable
 import numpy as np
 
 from kirigami.fem import assembly as fem
-from kirigami.fem.vtu import write_sheet_vtu
 from kirigami.fem.materials import GentMembrane, InterfaceLaw, NeoHookePlaneStress
 
 
@@ -202,10 +201,6 @@ class SheetProblem:
         u_p = np.where(on_plastic[:, None], affine + w_p, np.nan)
         u_e = affine + (self._nodal_w(z, self.index_e, 2 * self.n_p)[0] if self.n_e else 0.0)
         return {"u_plastic": u_p, "u_elastomer": u_e}
-
-    def write_vtu(self, z: np.ndarray, path) -> None:
-        """Reference mesh with both displacement fields and the region of each triangle."""
-        write_sheet_vtu(self.sm.mesh, self.nodal_fields(z), path)
 
 
 def _no_external(m: np.ndarray, load: float):

@@ -56,13 +56,8 @@ Eq. 7 solves for ``Jm`` in closed form: ``g = C N / P`` so
 ``Jm = (I1 - 3) / (1 - C N / P)`` (needs ``P > C N``, the neo-Hookean
 pressure at ``lam_e``).  The result is checked against the selected branch.
 
-Eq. 8: a cell with a strip of width ``w_e`` removed
-===================================================
-::
-
-    eps_tot = ((L - w_e) eps_phi + w_e eps_phi_e) / L
-    w_e     = L (eps_tot - eps_phi) / (eps_phi_e - eps_phi)
-    w_e_row = (L/2 - 2 delta1) / 2          (per row: 2 w_e = L/2 - 2 delta1)
+The removed strip of Eq. 8 is :mod:`kirigami.models.strip_removal`; the calibration of ``Jm`` from the
+paper's worked example, :mod:`kirigami.models.strip_calibration`.
 
 Units: mm, N, MPa (10 kPa = 0.01 MPa).
 """
@@ -73,8 +68,6 @@ from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import brentq
-
-from kirigami.files import log
 
 KPA = 1.0e-3  # MPa per kPa
 _N_LIN = 2001  # linear grid points of the segmentation in lam_phi
@@ -89,7 +82,8 @@ class StripError(ValueError):
 # --------------------------------------------------------------------------- checks
 
 
-def _positive(name: str, value, allow_inf: bool = False) -> None:
+def check_positive(name: str, value, allow_inf: bool = False) -> None:
+    """Refuse a ``value`` (scalar or array) that is not > 0 and finite (``inf`` allowed with ``allow_inf``)."""
     v = np.asarray(value, dtype=float)
     ok = (v > 0) & (np.isfinite(v) | (allow_inf & (v == np.inf)))
     if not np.all(ok):
@@ -98,8 +92,8 @@ def _positive(name: str, value, allow_inf: bool = False) -> None:
 
 def _check_material(lam_z, mu, Jm, t, r) -> None:
     for name, v in (("mu", mu), ("t", t), ("r", r), ("lam_z", lam_z)):
-        _positive(name, v)
-    _positive("Jm", Jm, allow_inf=True)
+        check_positive(name, v)
+    check_positive("Jm", Jm, allow_inf=True)
     floor = lam_z**2 + 2.0 / lam_z - 3.0  # smallest I1 - 3 at this lam_z (at lam_0)
     if not Jm > floor:
         raise StripError(
@@ -172,7 +166,7 @@ def lam_lock(lam_z, Jm) -> float:
     return float(np.sqrt(0.5 * (c + np.sqrt(c * c - 4.0 / lam_z**2))))
 
 
-def _lam_grid(lam_z, Jm) -> np.ndarray:
+def lam_grid(lam_z, Jm) -> np.ndarray:
     """Fine grid on ``(lam_0, lam_lock)``: linear, refined geometrically towards the lock."""
     lo = lam_zero(lam_z)
     if np.isinf(Jm):
@@ -203,7 +197,7 @@ class LimitPoints:
         return (float(self.lam[hits[0]]), float(self.P[hits[0]])) if hits else None
 
 
-def _stationary(f, df, grid: np.ndarray) -> LimitPoints:
+def stationary_points(f, df, grid: np.ndarray) -> LimitPoints:
     """Zeros of ``df`` between sign changes on ``grid`` (brentq), classified max/min."""
     d = np.asarray(df(grid), dtype=float)
     s = np.sign(np.where(np.isfinite(d), d, 0.0))
@@ -222,7 +216,7 @@ def limit_points(lam_z, mu, Jm, t, r) -> LimitPoints:
     """
     _check_material(lam_z, mu, Jm, t, r)
     args = (lam_z, mu, Jm, t, r)
-    return _stationary(lambda x: pressure(x, *args), lambda x: dpressure(x, *args), _lam_grid(lam_z, Jm))
+    return stationary_points(lambda x: pressure(x, *args), lambda x: dpressure(x, *args), lam_grid(lam_z, Jm))
 
 
 def _segment_names(kinds: tuple[str, ...]) -> list[str]:
@@ -308,7 +302,7 @@ def hoop_stretch(P, lam_z, mu, Jm, t, r, branch: str = "loading") -> HoopSolutio
         raise StripError(f"P = {P} MPa must be > 0 (allowed: (0, inf) MPa)")
     args = (lam_z, mu, Jm, t, r)
     where = "below the lock" if np.isfinite(Jm) else f"(neo-Hookean, sup mu t/(r lam_z) = {mu * t / (r * lam_z):.6g} MPa)"
-    return solve_curve(lambda x: pressure(x, *args), lambda x: dpressure(x, *args), _lam_grid(lam_z, Jm), P, branch, where)
+    return solve_curve(lambda x: pressure(x, *args), lambda x: dpressure(x, *args), lam_grid(lam_z, Jm), P, branch, where)
 
 
 def solve_curve(f, df, grid, P, branch: str = "loading", where: str = "on the grid") -> HoopSolution:
@@ -317,7 +311,7 @@ def solve_curve(f, df, grid, P, branch: str = "loading", where: str = "on the gr
     Stationary points of ``f`` split the range into monotone segments; each
     segment whose end values bracket ``P`` holds exactly one root (brentq).
     """
-    limits = _stationary(f, df, grid)
+    limits = stationary_points(f, df, grid)
     edges = np.concatenate([grid[:1], limits.lam, grid[-1:]])
     P_sup = float(np.nanmax(f(grid)))
     if P > P_sup:
@@ -346,7 +340,7 @@ def calibrate_Jm(P, r, t, eps_z, eps_phi_e, mu) -> float:
     :func:`hoop_stretch` (on a non-monotonic curve the loading branch may skip ``lam_e``).
     """
     for name, v in (("P", P), ("r", r), ("t", t), ("mu", mu), ("eps_phi_e", eps_phi_e)):
-        _positive(name, v)
+        check_positive(name, v)
     if not eps_z > -1:
         raise StripError(f"eps_z = {eps_z} must be > -1 (allowed: (-1, inf))")
     lam_z, lam_e = 1.0 + eps_z, 1.0 + eps_phi_e
@@ -364,120 +358,3 @@ def calibrate_Jm(P, r, t, eps_z, eps_phi_e, mu) -> float:
             f"(that branch gives {sol.eps_phi:.6g}); no Jm reproduces it"
         )
     return Jm
-
-
-# --------------------------------------------------------------------------- Eq. 8
-
-
-def _check_L(L) -> None:
-    _positive("L", L)
-
-
-def _check_w(w_e, L) -> None:
-    w = np.asarray(w_e, dtype=float)
-    if np.any(~((w >= 0) & (w <= L))):
-        raise StripError(f"w_e = {w_e} mm must lie in [0, L] = [0, {L}] mm")
-
-
-def eps_total(eps_phi, eps_phi_e, w_e, L):
-    """Eq. 8: ``eps_tot = ((L - w_e) eps_phi + w_e eps_phi_e) / L`` (vectorised)."""
-    _check_L(L)
-    _check_w(w_e, L)
-    return ((L - np.asarray(w_e, float)) * eps_phi + np.asarray(w_e, float) * eps_phi_e) / L
-
-
-def removed_width(eps_tot, eps_phi, eps_phi_e, L):
-    """Inverse of Eq. 8: ``w_e = L (eps_tot - eps_phi) / (eps_phi_e - eps_phi)``, in ``[0, L]``."""
-    _check_L(L)
-    if np.any(~(np.asarray(eps_phi_e) > np.asarray(eps_phi))):
-        raise StripError(
-            f"eps_phi_e = {eps_phi_e} must exceed eps_phi = {eps_phi}: removing a strip must soften the cell "
-            f"(allowed: eps_phi_e in ({eps_phi}, inf))"
-        )
-    w = L * (np.asarray(eps_tot, float) - eps_phi) / (np.asarray(eps_phi_e, float) - eps_phi)
-    if np.any(~((w >= 0) & (w <= L))):
-        raise StripError(
-            f"eps_tot = {eps_tot} needs w_e = {w} mm, outside [0, L] = [0, {L}] mm "
-            f"(allowed: eps_tot in [eps_phi, eps_phi_e] = [{eps_phi}, {eps_phi_e}])"
-        )
-    return w
-
-
-def w_e_row(delta1, L):
-    """Per-row removed width: ``2 w_e = L/2 - 2 delta1``, so ``w_e = (L/2 - 2 delta1)/2``."""
-    _check_L(L)
-    d = np.asarray(delta1, dtype=float)
-    if np.any(~((d > 0) & (d <= L / 4))):
-        raise StripError(f"delta1 = {delta1} mm must lie in (0, L/4] = (0, {L / 4}] mm for w_e >= 0")
-    return (L / 2 - 2.0 * d) / 2.0
-
-
-# --------------------------------------------------------------------------- the rule
-
-
-def eps_phi_e_at(Jm, ex: dict, mu) -> float:
-    """Hoop strain of the worked example's strip (loading branch) at locking parameter ``Jm``."""
-    return hoop_stretch(ex["P_kPa"] * KPA, 1.0 + ex["eps_z"], mu, Jm, ex["t_mm"], ex["r_mm"]).eps_phi
-
-
-def calibration_summary(cfg: dict) -> dict:
-    """Every number of the calibration: ``Jm``, ``eps_phi_e`` (at it and at the config's ``Jm``),
-    ``w_e_mm``, ``w_e7_mm``, limit points, roots, branch, and ``eps_phi_e`` against ``Jm``."""
-    ex, mu = cfg["strip"]["worked_example"], cfg["elastomer"]["mu_MPa"]
-    L = cfg["geometry"]["L_mm"]
-    P, lam_z, t, r = ex["P_kPa"] * KPA, 1.0 + ex["eps_z"], ex["t_mm"], ex["r_mm"]
-    Jm = calibrate_Jm(P, r, t, ex["eps_z"], ex["eps_phi_e"], mu)
-    sol = hoop_stretch(P, lam_z, mu, Jm, t, r)
-    Jm_cfg = cfg["elastomer"]["Jm"]
-    eps_cfg = eps_phi_e_at(Jm_cfg, ex, mu)
-    lp = sol.limits
-    mx, mn = lp.first("max"), lp.first("min")
-    Jm_sweep = np.asarray(cfg["strip"].get("Jm_sensitivity", []), dtype=float)
-    eps_sweep = [eps_phi_e_at(J, ex, mu) for J in Jm_sweep]
-    h = 1e-3 * Jm
-    deps_dJm = (eps_phi_e_at(Jm + h, ex, mu) - eps_phi_e_at(Jm - h, ex, mu)) / (2 * h)
-    w_e = float(removed_width(ex["eps_tot"], ex["eps_phi"], sol.eps_phi, L))
-    return {
-        "Jm": Jm,
-        "Jm_config": Jm_cfg,
-        "eps_phi_e": sol.eps_phi,
-        "eps_phi_e_config_Jm": eps_cfg,
-        "eps_phi_e_paper": ex["eps_phi_e"],
-        "w_e_mm": w_e,
-        "w_e_mm_config_Jm": float(removed_width(ex["eps_tot"], ex["eps_phi"], eps_cfg, L)),
-        "w_e7_mm": float(w_e_row(ex["delta1_over_L"] * L, L)),
-        "L_mm": L,
-        "branch": sol.branch,
-        "roots_lam_phi": sol.roots.tolist(),
-        "roots_stable": sol.stable.tolist(),
-        "roots_branch": list(sol.branches),
-        "n_limit_points": int(lp.lam.size),
-        "limit_point_max_lam": mx[0] if mx else None,
-        "limit_point_max_kPa": mx[1] / KPA if mx else None,
-        "limit_point_min_lam": mn[0] if mn else None,
-        "limit_point_min_kPa": mn[1] / KPA if mn else None,
-        "monotone": lp.lam.size == 0,
-        "lam_lock": lam_lock(lam_z, Jm),
-        "lock_fraction": float((invariant_I1(sol.lam_phi, lam_z) - 3.0) / Jm),
-        "P_neo_hookean_sup_kPa": mu * t / (r * lam_z) / KPA,
-        "deps_phi_e_dJm": deps_dJm,
-        "Jm_sensitivity": Jm_sweep.tolist(),
-        "eps_phi_e_sensitivity": eps_sweep,
-        "inputs": {"P_kPa": ex["P_kPa"], "r_mm": r, "t_mm": t, "eps_z": ex["eps_z"], "mu_MPa": mu,
-                   "eps_phi": ex["eps_phi"], "eps_tot": ex["eps_tot"], "delta1_over_L": ex["delta1_over_L"]},
-    }
-
-
-def run_calibration(cfg: dict, out_json, out_png, out_pdf) -> dict:
-    """Calibrate ``Jm`` from ``cfg["strip"]["worked_example"]``, write ``strip_calibration.json`` and the figure."""
-    from kirigami import files as logs
-    from kirigami.plots import strip as fig
-
-    s = calibration_summary(cfg)
-    log.info("strip: Jm = %.6g (config %.6g), eps_phi_e = %.6g (at config Jm %.6g), branch %s, %d limit point(s)",
-             s["Jm"], s["Jm_config"], s["eps_phi_e"], s["eps_phi_e_config_Jm"], s["branch"], s["n_limit_points"])
-    log.info("strip: w_e = %.4f mm, w_e7 = %.4f mm, lock fraction (I1-3)/Jm = %.4f, d eps_phi_e/d Jm = %.4g",
-             s["w_e_mm"], s["w_e7_mm"], s["lock_fraction"], s["deps_phi_e_dJm"])
-    logs.write_json(out_json, s)
-    fig.plot_gent(cfg, s, out_png, out_pdf)
-    return s

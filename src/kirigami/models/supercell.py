@@ -26,7 +26,8 @@ Both remove the fraction ``w_e / L`` of the circumference, the same as Eq. 8,
 
 with ``eps_phi``, ``eps_z`` of the intact cell and ``eps_phi_e`` the strip
 model's (Eq. 7 at the row's ``eps_z``).  ``2 w_e`` follows the per-row rule of
-:func:`kirigami.removal.strip_width`.
+:func:`kirigami.geometry.strips.strip_width`.  This module returns records; the pipeline writes them,
+:mod:`kirigami.checks.supercell` compares them with Eq. 8.
 """
 
 from __future__ import annotations
@@ -36,11 +37,12 @@ import time
 
 import numpy as np
 
-from kirigami.inputs import config as kconfig
-from kirigami.geometry import sheet as geometry
-from kirigami.models.cell import cylinder_pressure, mesh_sizes, strains
-from kirigami.files import write_csv, write_json
 from kirigami.fem.newton import NewtonSettings, solve_path
+from kirigami.geometry import sheet as geometry
+from kirigami.geometry.mesh import MeshSizes, SheetMesh, mesh_sheet
+from kirigami.geometry.strips import strip_rect, strip_width
+from kirigami.inputs import config as kconfig
+from kirigami.models.cell import cylinder_pressure, strains
 from kirigami.models.sheet import Materials, SheetProblem, affine_kinematics
 
 log = logging.getLogger("kirigami")
@@ -50,8 +52,6 @@ CASES = ("intact", "cell", "pair")
 
 def case_geometry(cfg: dict, H_over_L: float, d1_over_L: float, case: str):
     """``(sheet, removed rectangles, w_e)`` of a supercell case (mm); ``w_e`` is the Eq. 8 width per cell."""
-    from kirigami.design.removal import strip_rect, strip_width
-
     if case not in CASES:
         raise ValueError(f"supercell case {case!r} is not one of {', '.join(CASES)}")
     p = kconfig.cell_params_mm(cfg, H_over_L, d1_over_L)
@@ -65,14 +65,13 @@ def case_geometry(cfg: dict, H_over_L: float, d1_over_L: float, case: str):
     return sheet, [strip_rect(0, 0.0, H, L, width, d1, p["b"])], two_w_e / 2
 
 
-def build_mesh(cfg: dict, H_over_L: float, d1_over_L: float, case: str):
-    from kirigami.geometry.mesh import mesh_sheet
-
+def build_mesh(cfg: dict, H_over_L: float, d1_over_L: float, case: str) -> SheetMesh:
+    """The periodic gmsh mesh of a supercell case, the strip ``"void"`` (elastomer only)."""
     sheet, removed, _ = case_geometry(cfg, H_over_L, d1_over_L, case)
-    return mesh_sheet(sheet, periodic_y=True, removed=removed, **mesh_sizes(cfg))
+    return mesh_sheet(sheet, periodic_y=True, removed=removed, **MeshSizes.from_config(cfg["mesh"]).as_kwargs())
 
 
-def removed_area(sheet_mesh) -> float:
+def removed_area(sheet_mesh: SheetMesh) -> float:
     """Area of the ``"void"`` triangles (slits and removed strips), mm^2."""
     m = sheet_mesh.mesh
     x, y = m.p[:, m.t]
@@ -80,7 +79,7 @@ def removed_area(sheet_mesh) -> float:
     return float(area[~sheet_mesh.plastic].sum())
 
 
-def solve_case(cfg: dict, H_over_L: float, d1_over_L: float, case: str, sheet_mesh=None) -> dict:
+def solve_case(cfg: dict, H_over_L: float, d1_over_L: float, case: str, sheet_mesh: SheetMesh | None = None) -> dict:
     """Inflate one supercell case to ``Pbar``: strains, cost, the removed width."""
     t0 = time.perf_counter()
     _, removed, w_e = case_geometry(cfg, H_over_L, d1_over_L, case)
@@ -103,64 +102,3 @@ def solve_case(cfg: dict, H_over_L: float, d1_over_L: float, case: str, sheet_me
         rec.update({"eps_phi": None, "eps_z": None, "gamma": None})
         log.warning("supercell %s H/L=%.3f delta1/L=%.3f FAILED: %s", case, H_over_L, d1_over_L, path.reason)
     return rec
-
-
-def run_point(cfg: dict, H_over_L: float, d1_over_L: float, case: str, out_json) -> dict:
-    rec = solve_case(cfg, H_over_L, d1_over_L, case)
-    write_json(out_json, rec)
-    return rec
-
-
-def compare(records: list[dict], cfg: dict):
-    """One line per ``(H/L, delta1/L)``: FE of the three cases against Eq. 8 (the design's estimate).
-
-    ``eps_tot_eq8`` uses the intact cell's ``eps_phi`` and ``eps_phi_e`` at its ``eps_z`` (what the
-    design does); ``eps_tot_eq8_own_eps_z`` the same with ``eps_phi_e`` at the supercell's own FE ``eps_z``.
-    """
-    import pandas as pd
-
-    from kirigami.design.removal import strip_hoop
-    from kirigami.models.strip import eps_total
-
-    L = cfg["geometry"]["L_mm"]
-    R = cfg["removal"]["n_phi"] * L / (2 * np.pi)
-    hoop = strip_hoop(cfg, R)
-    by = {}
-    for r in records:
-        by.setdefault((round(r["H_over_L"], 6), round(r["delta1_over_L"], 6)), {})[r["case"]] = r
-    lines = []
-    for (H, d), cases in sorted(by.items()):
-        it = cases.get("intact", {})
-        ok = bool(it.get("converged"))
-        w_e = next(iter(cases.values()))["w_e_mm"]
-        line = {"H_over_L": H, "delta1_over_L": d, "w_e_mm": w_e, "strip_width_pair_mm": 2 * w_e,
-                "eps_phi_intact": it.get("eps_phi"), "eps_z_intact": it.get("eps_z")}
-        if ok:
-            e_e = float(hoop(it["eps_z"]))
-            line["eps_phi_e"] = e_e
-            line["eps_tot_eq8"] = float(eps_total(it["eps_phi"], e_e, w_e, L))
-        for c in ("cell", "pair"):
-            rc = cases.get(c, {})
-            line[f"eps_phi_{c}"] = rc.get("eps_phi")
-            line[f"eps_z_{c}"] = rc.get("eps_z")
-            line[f"converged_{c}"] = bool(rc.get("converged"))
-            line[f"void_area_{c}_mm2"] = rc.get("void_area_mm2")
-            if ok and rc.get("converged"):
-                line[f"eps_tot_eq8_own_eps_z_{c}"] = float(eps_total(it["eps_phi"], float(hoop(rc["eps_z"])), w_e, L))
-                line[f"rel_error_eq8_{c}"] = (line["eps_tot_eq8"] - rc["eps_phi"]) / rc["eps_phi"]
-        line["converged_intact"] = ok
-        lines.append(line)
-    return pd.DataFrame(lines)
-
-
-def gather(records: list[dict], cfg: dict, out_csv, figure_stem) -> "pd.DataFrame":
-    from kirigami.plots import removal as fig
-
-    frame = compare(records, cfg)
-    write_csv(out_csv, frame)
-    fig.plot_supercell(frame, figure_stem)
-    for _, r in frame.iterrows():
-        log.info("supercell H/L=%.3f d=%.3f: eps_phi intact %s, S15a %s, S15b %s, Eq. 8 %s", r["H_over_L"],
-                 r["delta1_over_L"], r.get("eps_phi_intact"), r.get("eps_phi_cell"), r.get("eps_phi_pair"),
-                 r.get("eps_tot_eq8"))
-    return frame

@@ -9,9 +9,6 @@ and how far the centre line leaves its best plane (0 for a planar balloon).
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
-
 import matplotlib
 
 matplotlib.use("Agg")
@@ -19,17 +16,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from kirigami.plots import save  # noqa: E402
 
 
-def plot_balloons(design_dirs, png, pdf=None) -> None:
-    """One column per balloon directory (``design.csv``, ``summary.json`` of :func:`kirigami.balloon.run_balloon`)."""
-    dirs = [Path(d) for d in design_dirs]
-    fig, axes = plt.subplots(2, len(dirs), figsize=(3.6 * len(dirs), 7.4), constrained_layout=True,
+def plot_balloons(balloons: list[tuple[pd.DataFrame, dict]]) -> plt.Figure:
+    """One column per balloon: its ``design.csv`` table and ``summary.json`` record (rule ``balloon``)."""
+    fig, axes = plt.subplots(2, len(balloons), figsize=(3.6 * len(balloons), 7.4), constrained_layout=True,
                              gridspec_kw={"height_ratios": [1.0, 1.5]}, squeeze=False)
-    for k, d in enumerate(dirs):
-        rows = pd.read_csv(d / "design.csv")
-        summ = json.loads((d / "summary.json").read_text())
+    for k, (rows, summ) in enumerate(balloons):
         n, m = len(rows), summ["n_phi"]
         grid = np.zeros((n, m))
         stiff = rows["stiff_column"].to_numpy()
@@ -66,4 +59,4 @@ def plot_balloons(design_dirs, png, pdf=None) -> None:
             ax.legend(fontsize=7, loc="lower right")
     fig.suptitle("Predicted balloons of 20 x 8 cells, H/L = 0.5 (the paper's Fig. 1e-g), from the FE tables",
                  fontsize=10)
-    save(fig, png, pdf)
+    return fig

@@ -9,8 +9,6 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from kirigami.plots import save
-
 
 def strain_grids(table: pd.DataFrame):
     """``(d1, H, {"eps_z": grid, "eps_phi": grid}, converged)`` on the table's rectangular grid."""
@@ -22,9 +20,9 @@ def strain_grids(table: pd.DataFrame):
     return d1, H, {k: v.to_numpy(float) for k, v in pivot.items()}, conv.to_numpy(bool)
 
 
-def plot_cell_strains(table_csv, png, pdf=None, title_suffix="") -> None:
-    """Two panels like the paper's Fig. 2a; failed points are crossed out, never contoured."""
-    table = pd.read_csv(table_csv)
+def plot_cell_strains(table: pd.DataFrame, title_suffix: str = ""):
+    """Two panels like the paper's Fig. 2a of the cell database ``table``; failed points are crossed out,
+    never contoured."""
     d1, H, grids, conv = strain_grids(table)
     fig, axes = plt.subplots(1, 2, figsize=(9.5, 4.0), constrained_layout=True)
     D, HH = np.meshgrid(d1, H)
@@ -44,4 +42,4 @@ def plot_cell_strains(table_csv, png, pdf=None, title_suffix="") -> None:
         ax.set_xlabel(r"$\delta_1 / L$")
         ax.set_ylabel(r"$H / L$")
         ax.set_title(f"{label} at $\\bar P$ = P R{title_suffix}")
-    save(fig, png, pdf)
+    return fig

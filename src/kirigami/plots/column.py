@@ -10,32 +10,21 @@ also solved as cells on the column's mesh, the FE minus that superposition).
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
-
 import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-
-from kirigami.inputs.targets import profile_points  # noqa: E402
-from kirigami.plots import save  # noqa: E402
 
 
-def plot_superposition(names, check_csvs, check_jsons, targets, png, pdf=None) -> None:
-    """``names[k]``: its ``column_check.csv``/``.json`` and target ``(r, z)`` points (array or CSV path)."""
-
+def plot_superposition(names, frames, summaries, targets) -> plt.Figure:
+    """``names[k]``: its ``column_check.csv`` table ``frames[k]``, its ``column_check.json`` record
+    ``summaries[k]`` and its target's ``(r, z)`` points ``targets[k]``; one column of panels each."""
     n = len(names)
     fig, axes = plt.subplots(2, n, figsize=(4.6 * n, 9.0), squeeze=False,
                              gridspec_kw={"height_ratios": [3, 1.2]})
     for k, name in enumerate(names):
-        frame = pd.read_csv(check_csvs[k])
-        with open(check_jsons[k]) as f:
-            summ = json.load(f)
-        tgt = targets[k]
-        pts = profile_points(tgt) if isinstance(tgt, (str, Path)) else np.asarray(tgt)
+        frame, summ, pts = frames[k], summaries[k], np.asarray(targets[k])
         ax, ax_d = axes[0, k], axes[1, k]
         prof = summ["profile"]
         r_sup = np.r_[frame.r_sup_mm.iloc[0], frame.r_sup_mm, frame.r_sup_mm.iloc[-1]]
@@ -73,4 +62,4 @@ def plot_superposition(names, check_csvs, check_jsons, targets, png, pdf=None) -
         ax_d.legend(fontsize=6.5)
     fig.suptitle("Superposition of single rows against the column FE (DESIGN.md section 8)", fontsize=10)
     fig.tight_layout()
-    save(fig, png, pdf)
+    return fig

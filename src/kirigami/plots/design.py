@@ -18,13 +18,13 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
 
-from kirigami.plots import save_stem  # noqa: E402
 
-
-def _objectives_text(design) -> str:
-    return "\n".join(f"{k}{' (kept)' if k == design.best else ''}: {r.objective:.4g} mm, "
-                     f"{r.evaluations} evals, {r.wall_time_s:.1f} s" for k, r in design.runs.items())
+def _objectives_text(summary: dict) -> str:
+    return "\n".join(f"{k}{' (kept)' if k == summary['best'] else ''}: {obj:.4g} mm, "
+                      f"{summary['evaluations'][k]} evals, {summary['wall_time_s'][k]:.1f} s"
+                      for k, obj in summary["objectives"].items())
 
 
 def profile_axes(ax, R: float) -> None:
@@ -36,10 +36,11 @@ def profile_axes(ax, R: float) -> None:
     ax.set_aspect("equal")
 
 
-def _axisymmetric(design, target, axes) -> None:
+def _axisymmetric(name: str, rows: pd.DataFrame, summary: dict, target, axes) -> None:
     ax, ax_h, ax_d = axes
-    p = design.prediction
-    R = design.problem.R
+    p = {k: rows[k].to_numpy() for k in rows.columns}
+    p["z_top_mm"] = float(np.sum(p["h_mm"]))
+    R = summary["R_mm"]
     rt, zt = target.points.T
     for s in (1, -1):
         ax.plot(s * rt, zt, color="0.3", lw=2, label="target" if s == 1 else None)
@@ -50,10 +51,10 @@ def _axisymmetric(design, target, axes) -> None:
         ax.plot(s * p["r_mm"], p["z_mm"], "o", color="C0", ms=4, label="rows $(r^i, z^i)$" if s == 1 else None)
     ax.axhline(p["z_top_mm"], color="C0", lw=0.6, ls=":")
     profile_axes(ax, R)
-    ax.set_title(f"(a) {design.name}: target and predicted profile\n$n_z$ = {design.problem.n_rows}, "
-                 f"$n_\\varphi$ = {design.problem.n_phi}, R = {R:.1f} mm", fontsize=10)
+    ax.set_title(f"(a) {name}: target and predicted profile\n$n_z$ = {summary['n_rows']}, "
+                 f"$n_\\varphi$ = {summary['n_phi']}, R = {R:.1f} mm", fontsize=10)
     ax.legend(fontsize=7, loc="lower center")
-    n = design.problem.n_rows
+    n = summary["n_rows"]
     rows = np.arange(n)
     ax_h.barh(rows, p["H_over_L"], color=plt.cm.viridis((p["H_over_L"] - 0.5) / 1.5), edgecolor="k", lw=0.4)
     ax_h.set_xlim(0, 2.1)
@@ -69,15 +70,16 @@ def _axisymmetric(design, target, axes) -> None:
     ax_h.set_title("(b) design map", fontsize=10, loc="left")
 
 
-def _path(design, target, axes) -> None:
+def _path(name: str, rows: pd.DataFrame, summary: dict, target, axes) -> None:
     ax, ax_b, ax_d = axes
-    p = design.prediction
+    p = {k: rows[k].to_numpy() for k in rows.columns}
+    beta_max = summary["dtheta_max_rad"]
     xt, zt = target.points.T
     ax.plot(xt, zt, color="0.3", lw=2, label="target path")
     x = np.r_[0.0, p["x_mm"]]
     z = np.r_[0.0, p["z_mm"]]
     ax.plot(x, z, color="C0", lw=1.2, ls="--", label="predicted centre line")
-    straight = np.abs(p["beta_rad"]) < 0.01 * design.problem.beta_max
+    straight = np.abs(p["beta_rad"]) < 0.01 * beta_max
     pos = (p["beta_rad"] >= 0) & ~straight
     neg = (p["beta_rad"] < 0) & ~straight
     for sel, mk, col, lab in ((pos, "o", "C0", r"row, stiff cell at $\varphi = 0$"),
@@ -89,13 +91,13 @@ def _path(design, target, axes) -> None:
     ax.set_xlabel("x (mm)")
     ax.set_ylabel("z (mm)")
     ax.set_aspect("equal")
-    ax.set_title(f"(a) {design.name}: target and predicted centre line\n$n_z$ = {design.problem.n_rows}, "
-                 f"$n_\\varphi$ = {design.problem.n_phi}, $H/L$ = {design.problem.ring.H_over_L:g}", fontsize=10)
+    ax.set_title(f"(a) {name}: target and predicted centre line\n$n_z$ = {summary['n_rows']}, "
+                 f"$n_\\varphi$ = {summary['n_phi']}, $H/L$ = {summary['ring_H_over_L']:g}", fontsize=10)
     ax.legend(fontsize=7, loc="best")
-    n = design.problem.n_rows
+    n = summary["n_rows"]
     rows = np.arange(n)
     ax_b.barh(rows, np.degrees(p["beta_rad"]), color=colours, edgecolor="k", lw=0.3)
-    bm = np.degrees(design.problem.beta_max)
+    bm = np.degrees(beta_max)
     ax_b.set_xlim(-1.1 * bm, 1.1 * bm)
     for s in (-1, 1):
         ax_b.axvline(s * bm, color="0.5", lw=0.6, ls=":")
@@ -109,19 +111,19 @@ def _path(design, target, axes) -> None:
     ax_b.set_title("(b) design map", fontsize=10, loc="left")
 
 
-def plot_design(design, target, stem) -> None:
-    """Write ``stem.png`` and ``stem.pdf``: target vs predicted shape and the design map."""
+def plot_design(name: str, rows: pd.DataFrame, summary: dict, target) -> plt.Figure:
+    """Target vs predicted shape and the design map, from the design's table (``design.csv``) and summary."""
     fig = plt.figure(figsize=(11, 6.2))
     gs = fig.add_gridspec(1, 3, width_ratios=[1.6, 1, 1], wspace=0.35)
     axes = [fig.add_subplot(gs[0, 0]), fig.add_subplot(gs[0, 1])]
     axes.append(fig.add_subplot(gs[0, 2], sharey=axes[1]))
-    (_axisymmetric if design.kind == "axisymmetric" else _path)(design, target, axes)
-    fig.text(0.5, -0.02, _objectives_text(design), ha="center", va="top", fontsize=8, family="monospace")
-    save_stem(fig, stem)
+    (_axisymmetric if summary["kind"] == "axisymmetric" else _path)(name, rows, summary, target, axes)
+    fig.text(0.5, -0.02, _objectives_text(summary), ha="center", va="top", fontsize=8, family="monospace")
+    return fig
 
 
-def plot_resolution(frame, stem) -> None:
-    """Write ``stem.png`` and ``stem.pdf``: jar mismatch against ``n_z`` per ``n_phi`` (Fig. S12)."""
+def plot_resolution(frame: pd.DataFrame) -> plt.Figure:
+    """The jar's mismatch against ``n_z`` per ``n_phi`` (Fig. S12), from ``jar_resolution.csv``."""
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
     for k, (n_phi, g) in enumerate(frame.groupby("n_phi")):
         g = g.sort_values("n_z")
@@ -138,4 +140,4 @@ def plot_resolution(frame, stem) -> None:
             ax.set_yscale("log")
     a.legend(fontsize=8)
     fig.suptitle("jar resolution: target kept in units of R = $n_\\varphi$ L / 2$\\pi$", fontsize=10)
-    save_stem(fig, stem)
+    return fig

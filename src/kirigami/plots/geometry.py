@@ -18,9 +18,8 @@ import numpy as np  # noqa: E402
 from matplotlib.patches import Patch, Polygon, Rectangle  # noqa: E402
 from shapely.geometry import LineString  # noqa: E402
 
-from kirigami.geometry.sheet import Sheet, sheet_slits, unit_cell  # noqa: E402
-from kirigami.plots import save  # noqa: E402
-from kirigami.geometry.mesh import mesh_sheet  # noqa: E402
+from kirigami.geometry.sheet import Sheet, sheet_slits  # noqa: E402
+from kirigami.geometry.mesh import SheetMesh  # noqa: E402
 
 PLASTIC, NEIGHBOUR, VOID, EDGE = "0.55", "0.82", "white", "0.15"
 ARROW = "C3"
@@ -74,16 +73,12 @@ def _draw_mesh(ax, sm, window, images=False) -> None:
     ax.set_aspect("equal")
 
 
-def plot_geometry(L, H, delta1, delta2, b, out_png, out_pdf, *, mesh_sizes=(0.12, 0.8, 0.12)) -> None:
-    """Draw the cell ``(L, H, delta1, delta2, b)`` (mm) with its dimensions and its mesh.
-
-    ``mesh_sizes`` are ``(size_slit, size_panel, size_hinge)`` of :func:`kirigami.mesh.mesh_sheet`.
-    """
-    cell = unit_cell(L, H, delta1, delta2, b)
+def plot_geometry(L, H, delta1, delta2, b, sm: SheetMesh):
+    """The cell ``(L, H, delta1, delta2, b)`` (mm) with its dimensions, and its mesh ``sm``
+    (:func:`kirigami.geometry.mesh.mesh_sheet` of that cell)."""
     # the cell and its eight neighbours, shifted so the middle cell is [0, L] x [0, H]
     tiles = Sheet(L=L, b=b, delta2=delta2, H=np.full(3, H), delta1=np.full((3, 3), delta1))
     slits = [s.shifted(-L, -H) for s in sheet_slits(tiles, periodic_y=False)]
-    sm = mesh_sheet(cell, *mesh_sizes)
     r = b / 2
 
     # zoom windows: delta1 between the right tip of the middle horizontal slit and the vertical slit on
@@ -142,14 +137,4 @@ def plot_geometry(L, H, delta1, delta2, b, out_png, out_pdf, *, mesh_sizes=(0.12
     for ax in (ax_z1, ax_z2, ax_m1, ax_m2):
         ax.tick_params(labelsize=7)
     fig.tight_layout()
-    save(fig, out_png, out_pdf)
-
-
-def plot_geometry_from_config(cfg: dict, out_png, out_pdf, H_over_L: float = 1.0, d1_over_L: float = 0.10) -> None:
-    """The geometry figure of the study: a cell with ``delta1`` well apart from ``delta2``."""
-    from kirigami.inputs.config import cell_params_mm
-
-    p = cell_params_mm(cfg, H_over_L, d1_over_L)
-    m = cfg["mesh"]
-    plot_geometry(p["L"], p["H"], p["delta1"], p["delta2"], p["b"], out_png, out_pdf,
-                  mesh_sizes=(m["size_slit_mm"], m["size_panel_mm"], m["size_hinge_mm"]))
+    return fig

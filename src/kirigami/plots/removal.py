@@ -6,7 +6,8 @@ design (Eq. 1 bulb + Eq. 4 neck, no removal), (b) the improved one (strips in th
 neck's tip), (c) bulb and neck optimised jointly (with the same removal); rows with strips / removed cells
 are marked; the titles carry the silhouette mismatch.  (d) the bulb's profile with per-row and constant
 ``w_e`` (Fig. S16).  Calabash figure: target, design without removal and with strips, and the design map.
-Supercell figure: ``eps_phi`` and ``eps_z`` of the FE cases against Eq. 8.
+Supercell figure: ``eps_phi`` and ``eps_z`` of the FE cases against Eq. 8.  Each function returns the
+Figure; the pipeline saves it.
 """
 
 from __future__ import annotations
@@ -16,22 +17,33 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
 
-from kirigami.plots import save_stem  # noqa: E402
+import shapely  # noqa: E402
+from matplotlib.axes import Axes  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
+
+from kirigami.design.neck import SquashShape  # noqa: E402
+from kirigami.design.silhouettes import predicted_silhouette, target_silhouette  # noqa: E402
+from kirigami.inputs.targets import SquashTarget, Target  # noqa: E402
 from kirigami.plots.design import profile_axes  # noqa: E402
 
 
-def _outline(ax, poly, **kw):
+def _outline(ax: Axes, poly: shapely.Geometry, **kw) -> None:
     geoms = [poly] if poly.geom_type == "Polygon" else list(poly.geoms)
     for k, g in enumerate(geoms):
         x, y = np.asarray(g.exterior.coords).T
         ax.plot(x, y, **({**kw, "label": None} if k else kw))
 
 
-def plot_squash(target, shapes: dict, mismatch: dict, R: float, stem, bulbs: dict | None = None) -> None:
-    """Write ``stem.png/.pdf``: target vs the first, improved and joint squash designs (+ the S16 bulbs)."""
-    from kirigami.design.removal import predicted_silhouette, target_silhouette
+def _profile(p: dict) -> tuple[np.ndarray, np.ndarray]:
+    """An Eq. 1 design's profile polyline ``(r, z)`` from the base ``(r^0, 0)`` to the top ``(r^{n-1}, z_top)``."""
+    return np.r_[p["r_mm"][0], p["r_mm"], p["r_mm"][-1]], np.r_[0, p["z_mm"], p["z_top_mm"]]
 
+
+def plot_squash(target: SquashTarget, shapes: dict[str, SquashShape], mismatch: dict, R: float,
+                bulbs: dict[str, dict] | None = None) -> Figure:
+    """Target vs the first, improved and joint squash designs (+ the S16 bulbs: ``{label: profile record}``)."""
     tgt = target_silhouette(target)
     n = len(shapes) + (1 if bulbs else 0)
     fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 6.4), gridspec_kw={"width_ratios": [1] * len(shapes)
@@ -66,44 +78,42 @@ def plot_squash(target, shapes: dict, mismatch: dict, R: float, stem, bulbs: dic
         ax = axes[-1]
         rt, zt = target.bulb.points.T
         ax.plot(rt, zt, color="0.55", lw=2.5, label="target bulb")
-        for k, (label, d) in enumerate(bulbs.items()):
-            p = d.prediction
-            ax.plot(np.r_[p["r_mm"][0], p["r_mm"], p["r_mm"][-1]], np.r_[0, p["z_mm"], p["z_top_mm"]], "o--",
-                    color=f"C{k + 2}", ms=3, lw=1, label=f"{label}: {d.problem.shape_mismatch(d.u):.2f} mm")
+        for k, (label, p) in enumerate(bulbs.items()):
+            ax.plot(*_profile(p), "o--", color=f"C{k + 2}", ms=3, lw=1, label=f"{label}: {p['shape_mismatch_mm']:.2f} mm")
         ax.axvline(R, color="0.7", lw=0.6, ls=":")
         ax.set_title("(d) bulb profile:\nper-row vs constant $w_e$ (Fig. S16)", fontsize=9)
         ax.set_xlabel("r (mm)")
         ax.set_ylabel("z (mm)")
         ax.legend(fontsize=6, loc="lower right")
     fig.suptitle(f"squash, $n_\\varphi$ = 16, R = {R:.2f} mm", fontsize=10)
-    save_stem(fig, stem)
+    return fig
 
 
-def plot_calabash(first, improved, target, stem) -> None:
-    """Write ``stem.png/.pdf``: target vs the calabash without and with strips, and its design map."""
+def plot_calabash(target: Target, record: dict) -> Figure:
+    """Target vs the calabash without and with strips, and its design map (``record``: the calabash's
+    figure record, ``R_mm``, ``n_rows``, ``n_phi`` and the profile records of ``first`` and ``improved``)."""
     fig = plt.figure(figsize=(11, 6.4))
     gs = fig.add_gridspec(1, 3, width_ratios=[1.5, 1, 1], wspace=0.35)
     ax = fig.add_subplot(gs[0, 0])
-    R = improved.problem.R
+    R, n_rows = record["R_mm"], record["n_rows"]
     rt, zt = target.points.T
     for s in (1, -1):
         ax.plot(s * rt, zt, color="0.55", lw=2.5, label="target" if s == 1 else None)
-    for k, (label, d) in enumerate((("Eq. 1 only", first), ("Eq. 1 + strips", improved))):
-        p = d.prediction
-        r = np.r_[p["r_mm"][0], p["r_mm"], p["r_mm"][-1]]
-        z = np.r_[0, p["z_mm"], p["z_top_mm"]]
+    designs = record["designs"]
+    for k, (label, key) in enumerate((("Eq. 1 only", "first"), ("Eq. 1 + strips", "improved"))):
+        r, z = _profile(designs[key])
         for s in (1, -1):
             ax.plot(s * r, z, "--", color=f"C{k}", lw=1.1,
-                    label=f"{label}: mismatch {d.problem.shape_mismatch(d.u):.2f} mm" if s == 1 else None)
-    p = improved.prediction
+                    label=f"{label}: mismatch {designs[key]['shape_mismatch_mm']:.2f} mm" if s == 1 else None)
+    p = {k: np.asarray(v) for k, v in designs["improved"].items()}
     st = p["strip"]
     ax.plot(p["r_mm"][st], p["z_mm"][st], "s", color="C3", ms=4, label="row with strips")
     ax.plot(p["r_mm"][~st], p["z_mm"][~st], "o", color="C1", ms=3)
     profile_axes(ax, R)
-    ax.set_title(f"(a) calabash: $n_z$ = {improved.problem.n_rows}, $n_\\varphi$ = {improved.problem.n_phi}, "
+    ax.set_title(f"(a) calabash: $n_z$ = {n_rows}, $n_\\varphi$ = {record['n_phi']}, "
                  f"R = {R:.2f} mm", fontsize=10)
     ax.legend(fontsize=7, loc="lower center")
-    rows = np.arange(improved.problem.n_rows)
+    rows = np.arange(n_rows)
     a1 = fig.add_subplot(gs[0, 1])
     a2 = fig.add_subplot(gs[0, 2], sharey=a1)
     a1.barh(rows, p["H_over_L"], color=np.where(st, "C3", "C0"), edgecolor="k", lw=0.4)
@@ -116,11 +126,11 @@ def plot_calabash(first, improved, target, stem) -> None:
     for i in np.flatnonzero(st):
         a2.text(p["delta1_over_L"][i], i, f" $2w_e$ = {2 * p['w_e_mm'][i]:.2f} mm", va="center", fontsize=6)
     a1.set_title("(b) design map (red: strips in every 2nd cell)", fontsize=9, loc="left")
-    save_stem(fig, stem)
+    return fig
 
 
-def plot_supercell(frame, stem) -> None:
-    """Write ``stem.png/.pdf``: FE ``eps_phi``, ``eps_z`` of the intact cell, S15a, S15b against Eq. 8."""
+def plot_supercell(frame: pd.DataFrame) -> Figure:
+    """FE ``eps_phi``, ``eps_z`` of the intact cell, S15a, S15b against Eq. 8 (the supercell table)."""
     fig, (a, b) = plt.subplots(1, 2, figsize=(10, 4))
     x = np.arange(len(frame))
     labels = [f"H/L {h:g}\n$\\delta_1/L$ {d:g}" for h, d in zip(frame["H_over_L"], frame["delta1_over_L"])]
@@ -130,10 +140,11 @@ def plot_supercell(frame, stem) -> None:
     _grouped_bars(b, frame, x, labels, [("eps_z_intact", "FE intact", "0.6"), ("eps_z_cell", "FE S15a", "C0"),
                                         ("eps_z_pair", "FE S15b", "C1")],
                   r"$\varepsilon_z$", r"(b) axial strain (Eq. 8 keeps the intact cell's)")
-    save_stem(fig, stem)
+    return fig
 
 
-def _grouped_bars(ax, frame, x, labels, bars, ylabel: str, title: str, width: float = 0.2) -> None:
+def _grouped_bars(ax: Axes, frame: pd.DataFrame, x: np.ndarray, labels: list[str],
+                  bars: list[tuple[str, str, str]], ylabel: str, title: str, width: float = 0.2) -> None:
     """One bar per ``(column, label, colour)`` of ``bars`` at each point ``x``, grouped and centred."""
     offset = (len(bars) - 1) / 2
     for k, (col, lab, c) in enumerate(bars):

@@ -8,7 +8,8 @@ predicted inflated shape (``shape.vtp``), coloured by the hoop stretch
 drawn over the scene (a profile's two meridians in the view plane, a path's
 centre line) and, for a bending balloon, its predicted centre line (orange).
 
-The slits are read back from the design's ``cut_pattern.svg`` (the file a
+The slits are read back from the design's ``cut_pattern.svg``
+(:func:`kirigami.geometry.cut_file.read_cut_file`) (the file a
 laser cutter gets, so what is drawn is what is cut, removed regions included):
 each slit path becomes its centre segment (along the principal axis of its
 outline's points, midway across them), subdivided and wrapped on the cylinder,
@@ -25,10 +26,7 @@ any window is made.  No X server, no ``xvfb``.
 from __future__ import annotations
 
 import os
-import re
 import sys
-import xml.etree.ElementTree as ET
-from pathlib import Path
 
 import numpy as np
 
@@ -36,11 +34,10 @@ if sys.platform.startswith("linux") and not os.environ.get("DISPLAY"):
     os.environ.setdefault("VTK_DEFAULT_OPENGL_WINDOW", "vtkEGLRenderWindow")
 
 import pyvista as pv  # noqa: E402
+import vtk  # noqa: E402
 
-from kirigami.files import atomic_path  # noqa: E402
-from kirigami.inputs.targets import load_design_target  # noqa: E402
+from kirigami.design.shapes import revolution_surface  # noqa: E402
 
-SVG_NS = "{http://www.w3.org/2000/svg}"
 WINDOW = (2400, 1500)             # pixels of the PNG
 BACKGROUND = "white"
 SHEET_COLOUR = "#e9e4d4"          # the polyester sheet
@@ -50,64 +47,13 @@ TARGET_COLOUR = "#1a1a1a"         # the target, drawn over the scene
 CENTRE_COLOUR = "#e6550d"         # a bending balloon's predicted centre line
 CMAP = "viridis"
 BALLOON_COLOUR = "#6baed6"        # an inflated shape of one hoop stretch
-_NUM = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 
 
 class RenderError(ValueError):
     """A file the render cannot use; the message names it."""
 
 
-# --------------------------------------------------------------------------- the cut file, back on the cylinder
-
-
-def _path_points(d: str) -> np.ndarray:
-    """The end points of every command of an SVG path of ``M, L, A, Z`` (absolute), ``(k, 2)``."""
-    pts = []
-    for cmd, args in re.findall(r"([MLAZmlaz])([^MLAZmlaz]*)", d):
-        v = [float(s) for s in _NUM.findall(args)]
-        if cmd in "ML":
-            pts += [(v[i], v[i + 1]) for i in range(0, len(v) - 1, 2)]
-        elif cmd == "A":
-            pts += [(v[i + 5], v[i + 6]) for i in range(0, len(v) - 6, 7)]
-        elif cmd in "mla":
-            raise RenderError(f"relative SVG command {cmd!r}: the cut files are written with absolute ones")
-    return np.asarray(pts, dtype=float).reshape(-1, 2)
-
-
-def read_cut_file(path) -> dict:
-    """Sheet size and cuts of a ``cut_pattern.svg`` in sheet coordinates (mm, ``y`` up from the bottom).
-
-    Returns ``{"width", "height", "slits": (n, 2, 2) centre segments, "removed": [polygons (k, 2)]}``.
-    """
-    path = Path(path)
-    try:
-        root = ET.parse(path).getroot()
-    except (ET.ParseError, OSError) as e:
-        raise RenderError(f"cut file {path}: {e}") from None
-    box = [float(v) for v in root.get("viewBox", "").split()]
-    if len(box) != 4:
-        raise RenderError(f"cut file {path} has no viewBox (the sheet's size in mm)")
-    W, Ht = box[2], box[3]
-    slits, removed = [], []
-    for el in root.iter(f"{SVG_NS}path"):
-        cls = el.get("class", "")
-        if cls not in ("slit", "removed"):
-            continue
-        pts = _path_points(el.get("d", ""))
-        if len(pts) < 2:
-            continue
-        pts = np.column_stack([pts[:, 0], Ht - pts[:, 1]])
-        if cls == "removed":
-            removed.append(pts)
-            continue
-        pts = np.unique(np.round(pts, 6), axis=0)  # a closed path repeats its first point
-        c = pts.mean(axis=0)
-        axis = np.linalg.svd(pts - c, full_matrices=False)[2][0]
-        normal = np.array([-axis[1], axis[0]])
-        s, t = (pts - c) @ axis, (pts - c) @ normal
-        c = c + 0.5 * (t.min() + t.max()) * normal  # the middle of the outline across the slit
-        slits.append(np.clip([c + s.min() * axis, c + s.max() * axis], 0.0, [W, Ht]))
-    return {"width": W, "height": Ht, "slits": np.asarray(slits, float).reshape(-1, 2, 2), "removed": removed}
+# --------------------------------------------------------------------------- the cut file on the cylinder
 
 
 def wrap(xy, W: float, L: float, radius: float) -> np.ndarray:
@@ -152,8 +98,6 @@ def removed_lines(cut: dict, L: float, radius: float) -> pv.PolyData | None:
 
 def _overlay(plotter: pv.Plotter):
     """A renderer drawn over the scene with the same camera: lines there stay visible inside the balloon."""
-    import vtk
-
     top = vtk.vtkRenderer()
     top.SetLayer(1)
     top.SetActiveCamera(plotter.renderer.GetActiveCamera())
@@ -180,33 +124,16 @@ def _target_lines(target) -> list[np.ndarray]:
     return [np.column_stack([pts[:, 0], zero, pts[:, 1]])]
 
 
-def render_design(shape_path, cut_path, png_path, L: float, target=None, centre_line=None, title: str = "",
-                  window=WINDOW) -> np.ndarray:
-    """Render the deflated cylinder with its cuts beside the inflated ``shape``; write ``png_path``.
-
-    ``target``: a :class:`kirigami.targets.Target` (or a list of them) drawn as dark lines over the
-    scene (a profile's meridians, a path's line); ``centre_line``: ``(m, 3)`` points of the predicted
-    centre line, drawn over the scene too.  Returns the image array.
-    """
-    from kirigami.design.shapes import revolution_surface
-
-    shape = pv.read(str(shape_path))
-    if shape.n_points == 0:
-        raise RenderError(f"shape {shape_path} is empty")
-    cut = read_cut_file(cut_path)
-    W, Ht = cut["width"], cut["height"]
-    R = W / (2.0 * np.pi)
-    lo, hi = np.asarray(shape.bounds[0::2]), np.asarray(shape.bounds[1::2])
-    x0 = lo[0] - 1.6 * R  # the cylinder's axis, left of the balloon
-    size = max(Ht, hi[2] - min(lo[2], 0.0), hi[0] - x0 + R)
-
-    p = pv.Plotter(off_screen=True, window_size=list(window), lighting="none")
+def _add_lights(p: pv.Plotter) -> None:
     p.set_background(BACKGROUND)
     p.add_light(pv.Light(position=(-1.0, -2.0, 2.5), intensity=0.75, light_type="camera light"))
     p.add_light(pv.Light(position=(2.0, -1.0, 0.5), intensity=0.35, light_type="camera light"))
     p.add_light(pv.Light(intensity=0.25, light_type="headlight"))
 
-    cyl = revolution_surface(np.array([R, R]), np.array([0.0, Ht]), 144)
+
+def _add_cylinder(p: pv.Plotter, cut: dict, L: float, R: float, x0: float) -> None:
+    """The deflated sheet rolled into its cylinder of radius ``R`` at ``x = x0``, its cuts drawn on it."""
+    cyl = revolution_surface(np.array([R, R]), np.array([0.0, cut["height"]]), 144)
     p.add_mesh(cyl.translate((x0, 0, 0)), color=SHEET_COLOUR, smooth_shading=True, specular=0.2, ambient=0.25)
     cuts = cut_lines(cut, L, R * 1.004)
     if cuts is not None:
@@ -215,6 +142,9 @@ def render_design(shape_path, cut_path, png_path, L: float, target=None, centre_
     if rem is not None:
         p.add_mesh(rem.translate((x0, 0, 0)), color=REMOVED_COLOUR, line_width=3.5)
 
+
+def _add_balloon(p: pv.Plotter, shape: pv.PolyData, R: float) -> None:
+    """The inflated shape, coloured by ``lam_phi = r / R`` where it varies, one colour otherwise."""
     lam = shape.point_data["radius"] / R if "radius" in shape.point_data else None
     surf = {"smooth_shading": True, "specular": 0.35, "specular_power": 25, "ambient": 0.2, "diffuse": 0.85}
     if lam is not None and np.ptp(lam) > 0.01:
@@ -226,6 +156,8 @@ def render_design(shape_path, cut_path, png_path, L: float, target=None, centre_
     else:  # one hoop stretch: one colour
         p.add_mesh(shape, color=BALLOON_COLOUR, **surf)
 
+
+def _add_overlay(p: pv.Plotter, target, centre_line) -> None:
     top = _overlay(p)
     for t in (target if isinstance(target, (list, tuple)) else [target] if target is not None else []):
         for line in _target_lines(t):
@@ -233,7 +165,9 @@ def render_design(shape_path, cut_path, png_path, L: float, target=None, centre_
     if centre_line is not None:
         top.AddActor(_line_actor(centre_line, CENTRE_COLOUR, 3.0))
 
-    # a vertical 50 mm bar left of the cylinder; labels under the two
+
+def _add_labels(p: pv.Plotter, x0: float, R: float, lo, hi, size: float) -> None:
+    """A vertical 50 mm bar left of the cylinder; labels under the two."""
     xb = x0 - 1.35 * R
     p.add_mesh(pv.Tube(pointa=(xb, 0, 0), pointb=(xb, 0, 50.0), radius=0.004 * size), color="black")
     below = -0.06 * size
@@ -245,6 +179,9 @@ def render_design(shape_path, cut_path, png_path, L: float, target=None, centre_
                            justification_horizontal="right" if k == 0 else "center")
     # the labels' anchors in the camera's bounds (an invisible point cloud)
     p.add_mesh(pv.PolyData(np.array(labels, float)), opacity=0.0, point_size=1)
+
+
+def _add_title(p: pv.Plotter, title: str, target, centre_line) -> None:
     if target is not None:
         title += ("; " if title else "") + "target: dark lines"
     if centre_line is not None:
@@ -252,6 +189,29 @@ def render_design(shape_path, cut_path, png_path, L: float, target=None, centre_
     if title:
         p.add_text(title, position="upper_left", font_size=14, color="black")
 
+
+def render_design(shape: pv.PolyData, cut: dict, L: float, target=None, centre_line=None, title: str = "",
+                  window=WINDOW) -> np.ndarray:
+    """The picture of the deflated cylinder with its cuts beside the inflated ``shape``, as an image array.
+
+    ``cut``: the cut file read back (:func:`kirigami.geometry.cut_file.read_cut_file`); ``target``: a
+    :class:`kirigami.inputs.targets.Target` (or a list of them) drawn as dark lines over the scene (a
+    profile's meridians, a path's line); ``centre_line``: ``(m, 3)`` points of the predicted centre line,
+    drawn over the scene too.
+    """
+    if shape.n_points == 0:
+        raise RenderError("the shape to render is empty")
+    R = cut["width"] / (2.0 * np.pi)
+    lo, hi = np.asarray(shape.bounds[0::2]), np.asarray(shape.bounds[1::2])
+    x0 = lo[0] - 1.6 * R  # the cylinder's axis, left of the balloon
+    size = max(cut["height"], hi[2] - min(lo[2], 0.0), hi[0] - x0 + R)
+    p = pv.Plotter(off_screen=True, window_size=list(window), lighting="none")
+    _add_lights(p)
+    _add_cylinder(p, cut, L, R, x0)
+    _add_balloon(p, shape, R)
+    _add_overlay(p, target, centre_line)
+    _add_labels(p, x0, R, lo, hi, size)
+    _add_title(p, title, target, centre_line)
     p.enable_anti_aliasing("ssaa")
     p.camera_position = "xz"
     p.camera.elevation = 10.0
@@ -260,43 +220,31 @@ def render_design(shape_path, cut_path, png_path, L: float, target=None, centre_
     p.reset_camera()
     p.camera.parallel_scale *= 1.08
     img = p.screenshot(return_img=True)
-    with atomic_path(png_path) as tmp:
-        from PIL import Image
-
-        Image.fromarray(img).save(tmp, format="png", dpi=(300, 300))
     p.close()
     return img
+
+
+def centre_line_of(rows) -> np.ndarray | None:
+    """The predicted centre line ``(0, 0, 0), (x^i, y^i, z^i)...`` of a design table with ``x_mm, z_mm``;
+    None for a table without them or a straight line along ``z``."""
+    if rows is None or not {"x_mm", "z_mm"} <= set(rows.columns):
+        return None
+    y = rows["y_mm"].to_numpy() if "y_mm" in rows.columns else np.zeros(len(rows))
+    centre = np.vstack([[0, 0, 0], np.column_stack([rows["x_mm"], y, rows["z_mm"]])])
+    if np.ptp(centre[:, 0]) < 1e-9 and np.ptp(centre[:, 1]) < 1e-9:
+        return None
+    return centre
+
+
+def render_title(name: str, summary: dict) -> str:
+    """``name (figure): rows x cells, P`` from a design's summary (what it has of them)."""
+    label = summary.get("figure") or ""
+    return f"{name}" + (f" ({label})" if label else "") + (
+        f": {summary['n_rows']} rows x {summary['n_phi']} cells, P = {summary['P_kPa']:.3g} kPa"
+        if "n_rows" in summary else "")
 
 
 def nonblank_fraction(img, background=(255, 255, 255), tol: int = 8) -> float:
     """Fraction of pixels that differ from ``background`` by more than ``tol`` in some channel."""
     a = np.asarray(img)[..., :3].astype(int)
     return float((np.abs(a - np.asarray(background)).max(axis=-1) > tol).mean())
-
-
-def render_named(name: str, design_dir, png_path, L: float) -> np.ndarray:
-    """Render the design in ``design_dir`` (``shape.vtp``, ``cut_pattern.svg``, ``summary.json``, and
-    ``design.csv`` for a centre line), its target taken from the summary when it names one."""
-    import json
-
-    design_dir = Path(design_dir)
-    summ = {}
-    if (design_dir / "summary.json").is_file():
-        summ = json.loads((design_dir / "summary.json").read_text())
-    tpath = (summ.get("target") or {}).get("path")
-    target = load_design_target(tpath, summ.get("kind", "")) if tpath and Path(tpath).is_file() else None
-    centre = None
-    rows_csv = design_dir / "design.csv"
-    if rows_csv.is_file():
-        import pandas as pd
-
-        rows = pd.read_csv(rows_csv)
-        if {"x_mm", "z_mm"} <= set(rows.columns):
-            y = rows["y_mm"].to_numpy() if "y_mm" in rows.columns else np.zeros(len(rows))
-            centre = np.vstack([[0, 0, 0], np.column_stack([rows["x_mm"], y, rows["z_mm"]])])
-            if np.ptp(centre[:, 0]) < 1e-9 and np.ptp(centre[:, 1]) < 1e-9:
-                centre = None
-    label = summ.get("figure") or ""
-    title = f"{name}" + (f" ({label})" if label else "") + (
-        f": {summ['n_rows']} rows x {summ['n_phi']} cells, P = {summ['P_kPa']:.3g} kPa" if "n_rows" in summ else "")
-    return render_design(design_dir / "shape.vtp", design_dir / "cut_pattern.svg", png_path, L, target, centre, title)

@@ -9,12 +9,10 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pandas as pd
 
-from kirigami.plots import save
 
-
-def plot_ring(table_csv, png, pdf=None) -> None:
-    """``eps_z`` of the ring beside the unit cell's, and ``dtheta`` (degrees), against ``delta1/L``."""
-    t = pd.read_csv(table_csv).sort_values("delta1_over_L")
+def plot_ring(table: pd.DataFrame):
+    """``eps_z`` of the ring beside the unit cell's, and ``dtheta`` (degrees), against ``delta1/L`` (the ring table)."""
+    t = table.sort_values("delta1_over_L")
     ok = t.converged.astype(bool)
     fig, ax = plt.subplots(figsize=(5.2, 3.8), constrained_layout=True)
     ax.plot(t.delta1_over_L[ok], t.eps_z[ok], "o-", color="C0", label=r"ring $\varepsilon_z$")
@@ -31,4 +29,4 @@ def plot_ring(table_csv, png, pdf=None) -> None:
     ax.legend(lines[0] + lines2[0], lines[1] + lines2[1], fontsize=8, loc="upper right")
     ax.set_title("Ring of 8 cells, one stiff ($\\delta_1/L$ = 0.18), H/L = 0.5")
     ax.grid(alpha=0.3)
-    save(fig, png, pdf)
+    return fig

@@ -8,12 +8,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import pandas as pd
 
-from kirigami.plots import save
 
-
-def plot_k_sensitivity(table_csv, png, pdf=None) -> None:
-    """``eps_phi`` and ``eps_z`` against ``k / k_0`` (log), one line per cell and interface law."""
-    t = pd.read_csv(table_csv)
+def plot_k_sensitivity(t: pd.DataFrame):
+    """``eps_phi`` and ``eps_z`` against ``k / k_0`` (log), one line per cell and interface law (the sensitivity table)."""
     fig, axes = plt.subplots(1, 2, figsize=(9.5, 3.8), constrained_layout=True)
     styles = {"linear": "-o", "gent": "--s"}
     for (H, d, law), g in t.groupby(["H_over_L", "delta1_over_L", "interface_law"]):
@@ -30,4 +27,4 @@ def plot_k_sensitivity(table_csv, png, pdf=None) -> None:
         ax.set_ylabel(lab)
         ax.grid(alpha=0.3)
     axes[0].legend(fontsize=7)
-    save(fig, png, pdf)
+    return fig

@@ -14,36 +14,29 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from kirigami.models import strip  # noqa: E402
-from kirigami.plots import save  # noqa: E402
 
-
-def _curve(ax, lam_z, mu, Jm, t, r, P_op, lam_op) -> None:
+def _curve(ax, s: dict, c: dict) -> None:
     """Panel (a): Gent and neo-Hookean ``P(lam_phi)``, lock, limit points, operating point."""
-    kPa = strip.KPA
-    lam_l = strip.lam_lock(lam_z, Jm)
-    lam = strip.lam_zero(lam_z) + (lam_l - strip.lam_zero(lam_z)) * np.concatenate(
-        [np.linspace(0.0, 0.98, 600), 1.0 - np.geomspace(0.02, 1e-6, 300)])
-    P = strip.pressure(lam, lam_z, mu, Jm, t, r) / kPa
-    stable = strip.dpressure(lam, lam_z, mu, Jm, t, r) > 0
+    ex = s["inputs"]
+    lam_z, t, r, Jm = 1.0 + ex["eps_z"], ex["t_mm"], ex["r_mm"], s["Jm"]
+    P_op, lam_op = ex["P_kPa"], 1.0 + s["eps_phi_e"]
+    lam, P, stable, lam_l = c["lam"], c["P_kPa"], c["stable"], c["lam_lock"]
     ax.plot(lam, np.where(stable, P, np.nan), color="C0", lw=2, label=f"Gent, $J_m$ = {Jm:.2f} (stable)")
     if not stable.all():
         ax.plot(lam, np.where(~stable, P, np.nan), color="C0", lw=1.5, ls=":", label="Gent, unstable")
-    P_nh = strip.pressure(lam, lam_z, mu, np.inf, t, r) / kPa
-    ax.plot(lam, P_nh, color="0.45", lw=1.3, ls="--", label="neo-Hookean ($J_m \\to \\infty$)")
-    ax.axhline(mu * t / (r * lam_z) / kPa, color="0.45", lw=0.8, ls=":")
-    ax.text(1.02 * lam[0] + 0.05, 0.8 * mu * t / (r * lam_z) / kPa, r"neo-Hookean bound $\mu t/(r\lambda_z)$",
+    ax.plot(lam, c["P_nh_kPa"], color="0.45", lw=1.3, ls="--", label="neo-Hookean ($J_m \\to \\infty$)")
+    ax.axhline(c["bound_kPa"], color="0.45", lw=0.8, ls=":")
+    ax.text(1.02 * lam[0] + 0.05, 0.8 * c["bound_kPa"], r"neo-Hookean bound $\mu t/(r\lambda_z)$",
             fontsize=7.5, color="0.35", va="top")
     ax.axvline(lam_l, color="C3", lw=1, ls="-.", label=f"Gent lock $\\lambda_\\varphi$ = {lam_l:.3f}")
-    lp = strip.limit_points(lam_z, mu, Jm, t, r)
-    if lp.lam.size:
-        ax.plot(lp.lam, lp.P / kPa, "kv", ms=7, label="limit points ($dP/d\\lambda_\\varphi = 0$)")
+    if c["limit_lam"].size:
+        ax.plot(c["limit_lam"], c["limit_P_kPa"], "kv", ms=7, label="limit points ($dP/d\\lambda_\\varphi = 0$)")
     else:
         ax.text(0.03, 0.97, "no limit point at fixed $\\lambda_z$:\n$dP/d\\lambda_\\varphi > 0$ up to the lock",
                 transform=ax.transAxes, fontsize=8, va="top")
-    ax.axhline(P_op / kPa, color="C1", lw=0.8, ls=":")
-    ax.plot([lam_op], [P_op / kPa], "o", color="C1", ms=8, mec="k", zorder=5,
-            label=f"operating point: {P_op / kPa:g} kPa, $\\varepsilon_\\varphi^e$ = {lam_op - 1:.2f}")
+    ax.axhline(P_op, color="C1", lw=0.8, ls=":")
+    ax.plot([lam_op], [P_op], "o", color="C1", ms=8, mec="k", zorder=5,
+            label=f"operating point: {P_op:g} kPa, $\\varepsilon_\\varphi^e$ = {lam_op - 1:.2f}")
     ax.set_yscale("log")
     ax.set_ylim(0.02, 60.0)
     ax.set_xlim(lam[0], lam_l + 0.25)
@@ -55,14 +48,10 @@ def _curve(ax, lam_z, mu, Jm, t, r, P_op, lam_op) -> None:
     ax.grid(alpha=0.1, which="minor")
 
 
-def _sensitivity(ax, s: dict) -> None:
+def _sensitivity(ax, s: dict, c: dict) -> None:
     """Panel (b): ``eps_phi_e`` against ``Jm`` at the worked example's pressure."""
     ex = s["inputs"]
-    mu = ex["mu_MPa"]
-    lo, hi = 0.6 * s["Jm"], 1.5 * s["Jm"]
-    Jm = np.linspace(lo, hi, 80)
-    e = [strip.eps_phi_e_at(J, ex, mu) for J in Jm]
-    ax.plot(Jm, e, color="C0", lw=2)
+    ax.plot(c["Jm_grid"], c["eps_phi_e_grid"], color="C0", lw=2)
     ax.plot([s["Jm"]], [s["eps_phi_e"]], "o", color="C1", mec="k", ms=8, zorder=5,
             label=f"calibrated $J_m$ = {s['Jm']:.3f}: {s['eps_phi_e']:.3f}")
     ax.plot([s["Jm_config"]], [s["eps_phi_e_config_Jm"]], "s", color="C2", mec="k", ms=6, zorder=6,
@@ -76,12 +65,11 @@ def _sensitivity(ax, s: dict) -> None:
     ax.grid(alpha=0.25)
 
 
-def plot_gent(cfg: dict, s: dict, png, pdf) -> None:
-    """Write ``strip_gent.png``/``.pdf`` from the calibration summary ``s`` (see :func:`kirigami.strip.calibration_summary`)."""
-    ex = s["inputs"]
-    lam_z, mu, t, r = 1.0 + ex["eps_z"], ex["mu_MPa"], ex["t_mm"], ex["r_mm"]
+def plot_gent(s: dict, curves: dict):
+    """The strip figure of the calibration summary ``s`` and its ``curves``
+    (:func:`kirigami.models.strip_calibration.calibration_summary` and ``figure_curves``)."""
     fig, (a, b) = plt.subplots(1, 2, figsize=(10.5, 4.2), gridspec_kw={"width_ratios": [1.35, 1]})
-    _curve(a, lam_z, mu, s["Jm"], t, r, ex["P_kPa"] * strip.KPA, 1.0 + s["eps_phi_e"])
-    _sensitivity(b, s)
+    _curve(a, s, curves)
+    _sensitivity(b, s, curves)
     fig.tight_layout()
-    save(fig, png, pdf)
+    return fig

@@ -1,0 +1,122 @@
+"""A design: the problem of its kind set up from the tables, every optimiser's run on it, the kept one.
+
+:func:`build_design` sets up :class:`~kirigami.design.problems.AxisymmetricProblem` (Eq. 1) or
+:class:`~kirigami.design.problems.PathProblem` (Eq. 4) for a :class:`~kirigami.design.settings.DesignSpec`
+and runs the optimisers of its settings; :class:`Design` gives the kept rows (Tables S1-S4) and the flat
+sheet to cut.  Nothing is written here (:mod:`kirigami.pipeline.design` writes).
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, field
+
+import numpy as np
+import pandas as pd
+
+from kirigami.design.optimisers import Run, best_run, optimise
+from kirigami.design.problems import AxisymmetricProblem, DesignError, PathProblem, Problem
+from kirigami.design.settings import DesignSpec
+from kirigami.inputs.sections import Geometry
+from kirigami.geometry.sheet import Sheet
+from kirigami.inputs.tables import CellTable, RingTable
+from kirigami.inputs.targets import Target
+
+log = logging.getLogger("kirigami")
+
+
+@dataclass
+class Design:
+    """The optimised design of ``name``: the problem, every optimiser's run, the kept one."""
+
+    name: str
+    problem: Problem
+    runs: dict[str, Run]
+    best: str = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.best = best_run(self.runs).name
+
+    @property
+    def kind(self) -> str:
+        return self.problem.kind
+
+    @property
+    def u(self) -> np.ndarray:
+        return self.runs[self.best].u
+
+    @property
+    def prediction(self) -> dict[str, np.ndarray]:
+        return self.problem.predict(self.u)
+
+    def rows(self) -> pd.DataFrame:
+        """One line per kirigami row (row 0 at the base), as the paper's Tables S1-S4."""
+        p = self.prediction
+        n = self.problem.n_rows
+        if self.kind == "axisymmetric":
+            cols = {"index": np.arange(n), "H_mm": p["H_mm"], "H_over_L": p["H_over_L"],
+                    "delta1_over_L": p["delta1_over_L"], "eps_z": p["eps_z"], "eps_phi": p["eps_phi"],
+                    "h_mm": p["h_mm"], "r_mm": p["r_mm"], "z_mm": p["z_mm"]}
+        else:
+            ring = self.problem.ring
+            cols = {"index": np.arange(n), "H_mm": np.full(n, self.problem.H), "H_over_L": np.full(n, ring.H_over_L),
+                    "delta1_over_L": p["delta1_over_L"], "phi_rad": p["phi_rad"],
+                    "stiff_column": self.stiff_columns(), "beta_rad": p["beta_rad"], "eps_z": p["eps_z"],
+                    "h_mm": p["h_mm"], "theta_rad": p["theta_rad"], "x_mm": p["x_mm"], "z_mm": p["z_mm"]}
+            if "radius_mm" in p:
+                cols["radius_mm"] = p["radius_mm"]
+        return pd.DataFrame(cols)
+
+    def stiff_columns(self) -> np.ndarray:
+        """Column of each row's stiff cell: 0 for ``phi = 0``, ``n_phi // 2`` for ``phi = pi``."""
+        return np.where(self.prediction["phi_rad"] > 0, self.problem.n_phi // 2, 0)
+
+    def sheet(self, geometry: Geometry, stiff_delta1_over_L: float | None = None) -> Sheet:
+        """The flat kirigami sheet: ``n_phi`` cells around, each row its ``H`` and ``delta1``."""
+        L = geometry.L_mm
+        p = self.prediction
+        n, m = self.problem.n_rows, self.problem.n_phi
+        d1 = np.repeat(p["delta1_over_L"][:, None] * L, m, axis=1)
+        if self.kind == "axisymmetric":
+            H = p["H_mm"]
+        else:
+            H = np.full(n, self.problem.H)
+            d1[np.arange(n), self.stiff_columns()] = stiff_delta1_over_L * L
+        return Sheet(L=L, b=geometry.slit_width_mm, delta2=geometry.delta2_over_L * L, H=H, delta1=d1)
+
+
+def path_turn_per_row(target: Target, problem: PathProblem) -> float:
+    """The target's largest turning per row of the longest height, ``kappa_max H (1 + max eps_z)`` (rad)."""
+    ring = problem.ring
+    return target.max_curvature() * problem.H * (1 + float(np.nanmax(ring.eps_z[ring.converged])))
+
+
+def design_problem(spec: DesignSpec, target: Target, cells: CellTable | None, ring: RingTable | None) -> Problem:
+    """The problem of ``spec.kind`` on ``target``: Eq. 1 with the cell table, Eq. 4 with the ring table."""
+    spec.check()
+    if spec.kind == "axisymmetric":
+        if cells is None:
+            raise DesignError("an axisymmetric design needs the cell table (cell_strains.csv)")
+        return AxisymmetricProblem(target, cells, spec.n_rows, spec.n_phi, spec.L)
+    if ring is None:
+        raise DesignError("a path design needs the ring table (ring.csv)")
+    problem = PathProblem(target, ring, spec.n_rows, spec.n_phi, spec.L, cells)
+    turn = path_turn_per_row(target, problem)
+    if turn > ring.dtheta_max:
+        log.warning("design %s: the target turns up to %.4g rad per row of the longest height, more than the "
+                    "ring can bend (dtheta_max = %.4g rad): its tightest curve cannot be followed", spec.name, turn,
+                    ring.dtheta_max)
+    return problem
+
+
+def build_design(spec: DesignSpec, target: Target, cells: CellTable | None, ring: RingTable | None) -> Design:
+    """Set up the problem of ``spec`` and run its optimisers on it; refuse a design on unconverged data."""
+    problem = design_problem(spec, target, cells, ring)
+    log.info("design %s: %s target %s, %d rows x %d cells, R = %.4g mm", spec.name, spec.kind, target.source,
+             spec.n_rows, spec.n_phi, problem.R)
+    design = Design(spec.name, problem, optimise(problem, spec.optimisers))
+    bad = problem.terms(design.u)["invalid_rows"]
+    if bad:
+        raise DesignError(f"design {spec.name}: even the best optimiser ({design.best}) leaves {bad} row(s) where "
+                          "the tables have no converged data; see the excluded points in the log")
+    return design

@@ -1,0 +1,229 @@
+r"""The two design problems of Jin et al. 2020 as objectives on normalised variables.
+
+**Axisymmetric profile** ``A`` (Eqs. 1-3).  Row ``i`` (``i = 0`` at the base)
+has height ``H^i`` and hinge ``delta1^i``; its strains come from the cell
+table, ``eps^i = eps(H^i/L, delta1^i/L)``.  Inflated, the row sits at
+
+.. math::
+
+    r^i = R (1 + \varepsilon_\varphi^i), \qquad
+    z^i = \tfrac12 H^i (1 + \varepsilon_z^i) + \sum_{j<i} H^j (1 + \varepsilon_z^j),
+
+``R = n_phi L / 2 pi``, and the design minimises
+
+.. math::
+
+    f_A = |z^\mathrm{top} - H_A| + \sum_i d\big[(r^i, z^i), A\big],
+    \qquad z^\mathrm{top} = \sum_i H^i (1 + \varepsilon_z^i),
+
+``d`` the distance to the closest point of the target polyline, ``H_A`` its
+height.
+
+**Planar path** ``P`` (Eqs. 4-6).  Every row is a ring of ``H/L = 0.5`` with
+one stiff cell at angle ``phi^i`` (0 or pi) and ``n_phi - 1`` cells of hinge
+``delta1^i``; the ring bends by ``dtheta(delta1^i)`` towards its stiff cell.
+The design variable is the signed turning ``beta^i = cos(phi^i) dtheta^i`` in
+``[-dtheta_max, dtheta_max]``; ``delta1^i`` follows by inverting the monotone
+ring curve (:meth:`kirigami.tables.RingTable.row`) and ``phi^i = 0`` for
+``beta^i >= 0`` (bending towards ``+x``), ``pi`` otherwise.  With
+``h^i = H (1 + eps_z^i)`` (ring table),
+
+.. math::
+
+    \theta^j = \tfrac12 \beta^j + \sum_{k<j} \beta^k, \qquad
+    x^i = \sum_{j\le i} h^j \sin\theta^j, \qquad
+    z^i = \sum_{j\le i} h^j \cos\theta^j,
+
+so ``(x^i, z^i)`` is the centre of row ``i``'s top plane, reached along the
+chord of row ``i`` at its mid-height direction; the design minimises
+
+.. math::
+
+    f_P = \Big|\sum_i h^i - L_P\Big| + \sum_i d\big[(x^i, z^i), P\big].
+
+(The equations are those of DESIGN.md section 6; the paper's full text was
+not at hand to cross-check the indices of Eqs. 5-6.)
+
+Every problem sees its variables scaled to their bounds, ``u in [0, 1]^n``
+(``H`` and ``delta1`` of a row differ by two orders of magnitude in mm).  A
+row that lands where the tables have no converged data costs :data:`PENALTY`
+mm, so every optimiser stays out.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from kirigami.design.forward import axisymmetric_rows, path_rows, polyline_distance, simplified
+from kirigami.inputs.tables import CellTable, RingTable
+from kirigami.inputs.targets import Target
+
+KINDS = ("axisymmetric", "path")
+#: objective (mm) charged per row that falls where the tables have no converged data
+PENALTY = 1.0e6
+
+
+class DesignError(ValueError):
+    """An impossible design request (rows, cells, kind, tables); the message says which."""
+
+
+def shape_objective(size_error, d2, n_bad, smoothing: float = 0.0) -> np.ndarray | float:
+    """``|size error| + sum_i d_i`` (mm) from the squared row distances ``d2`` (..., n_rows); with
+    ``smoothing = s > 0`` each ``|a|`` becomes ``sqrt(a^2 + s^2) - s``; ``PENALTY (1 + n_bad)`` where
+    ``n_bad`` rows are outside the table."""
+    with np.errstate(invalid="ignore"):
+        if smoothing > 0:
+            s2 = smoothing**2
+            f = np.sqrt(size_error**2 + s2) + np.sqrt(d2 + s2).sum(axis=-1) - smoothing * (1 + d2.shape[-1])
+        else:
+            f = np.abs(size_error) + np.sqrt(d2).sum(axis=-1)
+    f = np.where(n_bad > 0, PENALTY * (1.0 + n_bad), f)
+    return float(f) if np.ndim(f) == 0 else f
+
+
+class Problem:
+    """An objective ``f(u)`` on ``u in [0, 1]^n_var`` (vectorised: ``u`` may be ``(k, n_var)``)."""
+
+    kind = ""
+    n_var = 0
+    polyline: np.ndarray
+    target_size = 0.0
+
+    def row_points(self, u):
+        """``(points (..., n, 2), size (...), invalid rows (...))`` of the rows at ``u``."""
+        raise NotImplementedError
+
+    def objective(self, u, smoothing: float = 0.0) -> np.ndarray | float:
+        """Eq. 1 or Eq. 4: ``|size - target size| + sum_i d_i`` (mm).
+
+        ``smoothing = s > 0`` replaces each ``|a|`` (the size error and every
+        distance) by ``sqrt(a^2 + s^2) - s``, a smooth function within ``s`` of
+        it, for the continuation of the gradient optimiser; 0 is the objective.
+        """
+        u = np.asarray(u, dtype=float)
+        pts, total, n_bad = self.row_points(np.clip(u, 0.0, 1.0))
+        with np.errstate(invalid="ignore"):
+            d2 = polyline_distance(np.nan_to_num(pts), self.polyline, squared=True)
+        return shape_objective(total - self.target_size, d2, n_bad, smoothing)
+
+    def terms(self, u) -> dict[str, float]:
+        """The two parts of the objective and the largest row distance, mm."""
+        pts, total, n_bad = self.row_points(np.clip(np.asarray(u, dtype=float), 0.0, 1.0))
+        dist = polyline_distance(pts, self.polyline)
+        return {"size_error_mm": float(abs(total - self.target_size)), "distance_sum_mm": float(dist.sum()),
+                "distance_max_mm": float(dist.max()), "distance_mean_mm": float(dist.mean()),
+                "invalid_rows": int(n_bad)}
+
+
+class AxisymmetricProblem(Problem):
+    """Eq. 1: rows ``(H^i, delta1^i)`` whose inflated radii and heights follow the profile."""
+
+    kind = "axisymmetric"
+
+    def __init__(self, target: Target, cells: CellTable, n_rows: int, n_phi: int, L: float):
+        if target.kind != "axisymmetric":
+            raise DesignError(f"an axisymmetric design needs an axisymmetric (r, z) target, not {target.kind}")
+        self.target, self.cells, self.n_rows, self.n_phi, self.L = target, cells, int(n_rows), int(n_phi), float(L)
+        self.R = n_phi * L / (2.0 * np.pi)
+        (h0, h1), (d0, d1) = cells.bounds
+        n = self.n_rows
+        self.lo = np.r_[np.full(n, h0), np.full(n, d0)]
+        self.hi = np.r_[np.full(n, h1), np.full(n, d1)]
+        self.n_var = 2 * n
+        self.polyline = simplified(target.points)
+        self.target_size = target.height
+
+    def decode(self, u):
+        """``(H/L, delta1/L)`` per row of the normalised ``u``."""
+        v = self.lo + np.asarray(u, dtype=float) * (self.hi - self.lo)
+        return v[..., : self.n_rows], v[..., self.n_rows:]
+
+    def encode(self, H_over_L, delta1_over_L) -> np.ndarray:
+        v = np.concatenate([np.asarray(H_over_L, float), np.asarray(delta1_over_L, float)], axis=-1)
+        return (v - self.lo) / (self.hi - self.lo)
+
+    def predict(self, u) -> dict[str, np.ndarray]:
+        Hl, d = self.decode(u)
+        eps_z, eps_phi = self.cells.strains(Hl, d)
+        r, z, z_top = axisymmetric_rows(Hl * self.L, eps_z, eps_phi, self.R)
+        return {"H_over_L": Hl, "delta1_over_L": d, "H_mm": Hl * self.L, "eps_z": eps_z, "eps_phi": eps_phi,
+                "h_mm": Hl * self.L * (1 + eps_z), "r_mm": r, "z_mm": z, "z_top_mm": z_top}
+
+    def row_points(self, u):
+        p = self.predict(u)
+        bad = np.isnan(p["eps_z"]) | np.isnan(p["eps_phi"])
+        return np.stack([p["r_mm"], p["z_mm"]], axis=-1), p["z_top_mm"], bad.sum(axis=-1)
+
+    def profile(self, u) -> np.ndarray:
+        """The predicted profile polyline ``(r^0, 0), (r^i, z^i)..., (r^{n-1}, z_top)``."""
+        p = self.predict(u)
+        return np.column_stack([np.r_[p["r_mm"][0], p["r_mm"], p["r_mm"][-1]], np.r_[0.0, p["z_mm"], p["z_top_mm"]]])
+
+    def shape_mismatch(self, u) -> float:
+        """How far the predicted profile is from the target's, mm: the mean of (the mean distance of the
+        target's points to the predicted profile) and (of the predicted profile's points to the target).
+
+        Unlike the objective, which only asks each row's point to lie on the target, this sees a
+        profile too coarse to follow the target (few rows) and one that overshoots its height.
+        """
+        pred = self.profile(u)
+        return 0.5 * float(polyline_distance(self.target.points, pred).mean()
+                           + polyline_distance(pred, self.target.points).mean())
+
+    def initial_guess(self) -> np.ndarray:
+        """Equal rows, mid-range ``delta1``, ``H`` chosen so that their height matches ``H_A``."""
+        s = np.linspace(0.0, 1.0, 201)
+        u = np.concatenate([np.repeat(s[:, None], self.n_rows, 1), np.full((s.size, self.n_rows), 0.5)], axis=1)
+        p = self.predict(u)
+        miss = np.abs(p["z_top_mm"] - self.target_size)
+        miss[~np.isfinite(miss)] = np.inf
+        return u[int(np.argmin(miss))]
+
+
+class PathProblem(Problem):
+    """Eq. 4: rows of ``H/L = ring.H_over_L``, one stiff cell each, signed turning ``beta^i``."""
+
+    kind = "path"
+
+    def __init__(self, target: Target, ring: RingTable, n_rows: int, n_phi: int, L: float,
+                 cells: CellTable | None = None):
+        if target.kind != "path":
+            raise DesignError(f"a path design needs a planar (x, z) path target, not {target.kind}")
+        self.target, self.ring, self.n_rows, self.n_phi, self.L = target, ring, int(n_rows), int(n_phi), float(L)
+        self.cells = cells
+        self.R = n_phi * L / (2.0 * np.pi)
+        self.H = ring.H_over_L * L
+        self.beta_max = ring.dtheta_max
+        self.n_var = self.n_rows
+        self.lo = np.full(self.n_rows, -self.beta_max)
+        self.hi = np.full(self.n_rows, self.beta_max)
+        self.polyline = simplified(target.points)
+        self.target_size = target.length
+
+    def decode(self, u) -> np.ndarray:
+        """``beta`` per row of the normalised ``u``."""
+        return (2.0 * np.asarray(u, dtype=float) - 1.0) * self.beta_max
+
+    def encode(self, beta) -> np.ndarray:
+        return (np.asarray(beta, dtype=float) / self.beta_max + 1.0) / 2.0
+
+    def predict(self, u) -> dict[str, np.ndarray]:
+        beta = self.decode(u)
+        d, eps_z = self.ring.row(np.abs(beta))
+        h = self.H * (1.0 + eps_z)
+        x, z, theta = path_rows(h, beta)
+        out = {"beta_rad": beta, "delta1_over_L": d, "phi_rad": np.where(beta < 0, np.pi, 0.0), "eps_z": eps_z,
+               "h_mm": h, "theta_rad": theta, "x_mm": x, "z_mm": z, "length_mm": h.sum(axis=-1)}
+        if self.cells is not None:
+            _, eps_phi = self.cells.strains(np.full_like(d, self.ring.H_over_L), d)
+            out["eps_phi"] = eps_phi
+            out["radius_mm"] = self.R * (1.0 + eps_phi)
+        return out
+
+    def row_points(self, u):
+        p = self.predict(u)
+        return np.stack([p["x_mm"], p["z_mm"]], axis=-1), p["length_mm"], np.isnan(p["eps_z"]).sum(axis=-1)
+
+    def initial_guess(self) -> np.ndarray:
+        """A straight balloon: the smallest turning the ring table allows (0 when ``d`` reaches the stiff value)."""
+        return np.full(self.n_rows, self.encode(self.ring.dtheta_min))

@@ -1,0 +1,65 @@
+"""Rules of the unit-cell stage (Fig. 2a): cell meshes, one FE solve per grid point, the cell database and
+its figure, the geometry figure, the mesh-convergence study.  Each function is the rule of its name."""
+
+from __future__ import annotations
+
+import pandas as pd
+
+from kirigami.fem.vtu import write_sheet_vtu
+from kirigami.files import write_csv, write_json
+from kirigami.geometry.mesh import load_mesh, save_mesh
+from kirigami.inputs.config import cell_params_mm
+from kirigami.models import cell, convergence
+from kirigami.models.cell import Solved
+from kirigami.pipeline.step import records, save_figure
+from kirigami.plots.cell import plot_cell_strains
+from kirigami.plots.geometry import plot_geometry
+
+GEOMETRY_CELL = (1.0, 0.10)  # (H/L, delta1/L) of the geometry figure: delta1 well apart from delta2
+
+
+def grid_point(wildcards) -> tuple[float, float]:
+    """``(H/L, delta1/L)`` of a rule's ``H`` and ``d`` wildcards."""
+    return float(wildcards.H), float(wildcards.d)
+
+
+def write_solved(solved: Solved, json_path, vtu_path=None) -> None:
+    """A sweep point's record as JSON and (with ``vtu_path``) its mesh with the nodal fields as VTU, atomically."""
+    if vtu_path is not None:
+        write_sheet_vtu(solved.problem.sm.mesh, solved.nodal_fields(), vtu_path)
+    write_json(json_path, solved.record)
+
+
+def cell_mesh(smk) -> None:
+    save_mesh(smk.output[0], cell.build_mesh(smk.params.cfg, *grid_point(smk.wildcards)))
+
+
+def cell_point(smk) -> None:
+    write_solved(cell.point_state(smk.params.cfg, *grid_point(smk.wildcards), load_mesh(smk.input[0])), smk.output[0])
+
+
+def cell_field(smk) -> None:
+    solved = cell.point_state(smk.params.cfg, *grid_point(smk.wildcards), load_mesh(smk.input[0]))
+    write_solved(solved, smk.output.json, smk.output.vtu)
+
+
+def cell_table(smk) -> None:
+    write_csv(smk.output.csv, cell.gather_table(records(smk.input)))
+
+
+def fig2a(smk) -> None:
+    fig = plot_cell_strains(pd.read_csv(smk.input.table), title_suffix=smk.params.get("title_suffix", ""))
+    save_figure(fig, smk.output.png, smk.output.pdf)
+
+
+def geometry_figure(smk) -> None:
+    cfg = smk.params.cfg
+    p = cell_params_mm(cfg, *GEOMETRY_CELL)
+    fig = plot_geometry(p["L"], p["H"], p["delta1"], p["delta2"], p["b"], cell.build_mesh(cfg, *GEOMETRY_CELL))
+    save_figure(fig, smk.output.png, smk.output.pdf)
+
+
+def mesh_convergence(smk) -> None:
+    cfg = smk.params.cfg
+    mc = cfg["mesh_convergence"]
+    write_csv(smk.output.csv, convergence.study(cfg, [tuple(c) for c in mc["cells"]], list(mc["factors"])))

@@ -1,0 +1,59 @@
+"""The column stage (DESIGN.md section 8): the column check of a design, its summary.json, the superposition figure.
+
+Rules ``column_check`` (``column_check.csv``/``.json``, ``column.vtu``, ``column_profile.vtu`` of a design),
+``design_summary`` (a design's ``summary.json``, with the check's distances when it has one) and
+``superposition_figure``.  Every file is written atomically.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import meshio
+import pandas as pd
+
+from kirigami.checks.column import ColumnSettings, check_design, summary_with_check
+from kirigami.fem.vtu import write_sheet_vtu
+from kirigami.files import atomic_path, write_csv, write_json
+from kirigami.inputs.targets import profile_points
+from kirigami.pipeline.step import records, save_figure
+from kirigami.plots.column import plot_superposition
+
+
+def write_polyline_vtu(mesh: meshio.Mesh, path) -> None:
+    """A meshio line mesh (the FE meridian) as VTU, atomically."""
+    with atomic_path(path) as tmp:
+        meshio.write(str(tmp), mesh, file_format="vtu")
+
+
+def column_check(smk) -> None:
+    """The column FE of design ``wildcards.name`` against its superposition: table, summary, VTU files.
+
+    A column that does not converge still writes its summary (the distances ``None``) and fails the rule.
+    """
+    cfg, name = smk.params.cfg, smk.wildcards.name
+    check = check_design(cfg, name, smk.input.design, smk.params.n_phi, ColumnSettings.from_config(cfg["column"]),
+                         rows=smk.params.rows)
+    if not check.converged:
+        write_json(smk.output.json, check.summary)
+        raise RuntimeError(f"column of design {name} did not converge: {check.summary['reason']}")
+    problem, z = check.result.problem, check.result.z
+    write_csv(smk.output.csv, check.frame)
+    write_sheet_vtu(problem.sm.mesh, problem.vtu_fields(z), smk.output.vtu)
+    write_polyline_vtu(problem.profile_mesh(z), smk.output.profile)
+    write_json(smk.output.json, check.summary)
+
+
+def design_summary(smk) -> None:
+    """A design's ``summary.json``: its ``design_summary.json`` plus, when column-checked, the check's distances."""
+    check = json.loads(Path(smk.input.column[0]).read_text()) if smk.input.column else None
+    write_json(smk.output[0], summary_with_check(json.loads(Path(smk.input.summary).read_text()), check))
+
+
+def superposition_figure(smk) -> None:
+    """Superposition against the column FE, one column of panels per checked design."""
+    frames = [pd.read_csv(p) for p in smk.input.csvs]
+    targets = [profile_points(p) for p in smk.input.targets]
+    fig = plot_superposition(smk.params.names, frames, records(smk.input.jsons), targets)
+    save_figure(fig, smk.output.png, smk.output.pdf)

@@ -1,0 +1,110 @@
+"""The removal stage (Fig. 4c-d, S15-S16, S19): the squash, the calabash and the supercell check of Eq. 8.
+
+Data rules ``squash``, ``calabash`` (a design directory: rows, cut patterns, shapes, design_summary.json and
+figure.json, what its figure draws), ``supercell_point`` (one FE supercell) and ``supercell_table``; figure
+rules ``squash_figure``, ``calabash_figure`` and ``supercell_figure`` read what those wrote.  Every file is
+written atomically.
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+from pathlib import Path
+
+import pandas as pd
+
+from kirigami.checks.supercell import compare
+from kirigami.design.calabash import calabash_layout, calabash_mesh, calabash_summary, cut_record, design_calabash
+from kirigami.design.calabash import figure_record as calabash_figure_record
+from kirigami.design.neck import SquashShape
+from kirigami.inputs.sections import Geometry, RingSettings
+from kirigami.design.squash import SHAPES, design_squash, squash_layout, squash_mesh, squash_summary
+from kirigami.design.squash import figure_record as squash_figure_record
+from kirigami.files import write_csv, write_json
+from kirigami.geometry.cut_file import write_svg
+from kirigami.inputs.tables import load_cell_table, load_ring_table
+from kirigami.inputs.targets import load_squash_target, load_target
+from kirigami.models.supercell import solve_case
+from kirigami.pipeline.design import save_polydata
+from kirigami.pipeline.step import records, save_figure
+from kirigami.plots.removal import plot_calabash, plot_squash, plot_supercell
+
+log = logging.getLogger("kirigami")
+
+
+def squash(smk) -> None:
+    """The squash's designs: rows (improved, first, joint), cut patterns, shapes, summary, figure record."""
+    cfg, out = smk.params.cfg, smk.output
+    paths = {k: str(smk.input[k]) for k in ("target", "cell_table", "ring_table")}
+    ring = load_ring_table(paths["ring_table"], cfg["ring"]["H_over_L"], cfg["ring"]["stiff_delta1_over_L"])
+    d = design_squash(cfg, load_squash_target(paths["target"]), load_cell_table(paths["cell_table"]), ring)
+    geometry, ring_settings = Geometry.from_config(cfg["geometry"]), RingSettings.from_config(cfg["ring"])
+    improved, first, joint = (squash_layout(d, k, geometry, ring_settings) for k in ("improved", "first", "joint"))
+    write_csv(out.design, improved.rows)
+    write_csv(out.first, first.rows)
+    write_csv(out.joint, joint.rows)
+    n_slits = write_svg(improved.sheet, out.pattern, removed=improved.removed,
+                        title="kirigami sheet of the squash (strips and cells cut out)")
+    write_svg(first.sheet, out.pattern_first, title="kirigami sheet of the squash, first design")
+    save_polydata(squash_mesh(d.shapes["improved"]), out.shape)
+    save_polydata(squash_mesh(d.shapes["first"]), out.shape_first)
+    write_json(out.summary, squash_summary(d, cfg, paths, improved, n_slits))
+    write_json(out.figure, squash_figure_record(d, cfg["removal"]["constant_w_e_mm"]))
+    log.info("squash: silhouette mismatch first %.3f mm, strips only %.3f, strips + cells %.3f, joint %.3f, "
+             "constant w_e %.3f", *(d.mismatch[k]["silhouette_mm"] for k in SHAPES if k != "joint_strips_only"))
+
+
+def calabash(smk) -> None:
+    """The calabash's designs: rows (with strips, first), cut pattern, shape, summary, figure record."""
+    cfg, out = smk.params.cfg, smk.output
+    paths = {k: str(smk.input[k]) for k in ("target", "cell_table")}
+    d = design_calabash(cfg, load_target(paths["target"], "axisymmetric"), load_cell_table(paths["cell_table"]))
+    write_csv(out.design, d.improved_rows())
+    write_csv(out.first, d.first_rows())
+    sheet, rects = calabash_layout(d, Geometry.from_config(cfg["geometry"]))
+    n_slits = write_svg(sheet, out.pattern, removed=rects,
+                        title=f"kirigami sheet of design {d.improved.name} (strips cut out)")
+    save_polydata(calabash_mesh(d), out.shape)
+    summ = calabash_summary(d, cfg, paths, cut_record(sheet, rects, n_slits))
+    write_json(out.summary, summ)
+    write_json(out.figure, calabash_figure_record(d))
+    log.info("calabash: shape mismatch %.3f mm without removal, %.3f mm with strips in rows %s",
+             summ["first"]["shape_mismatch_mm"], summ["improved"]["shape_mismatch_mm"], summ["strip_rows"])
+
+
+def supercell_point(smk) -> None:
+    """One supercell case ``(H, d, case)`` inflated by FE: its record."""
+    w = smk.wildcards
+    write_json(smk.output[0], solve_case(smk.params.cfg, float(w.H), float(w.d), w.case))
+
+
+def supercell_table(smk) -> None:
+    """The supercell records against Eq. 8, one line per ``(H/L, delta1/L)``."""
+    frame = compare(records(smk.input), smk.params.cfg)
+    write_csv(smk.output.csv, frame)
+    for _, r in frame.iterrows():
+        log.info("supercell H/L=%.3f d=%.3f: eps_phi intact %s, S15a %s, S15b %s, Eq. 8 %s", r["H_over_L"],
+                 r["delta1_over_L"], r.get("eps_phi_intact"), r.get("eps_phi_cell"), r.get("eps_phi_pair"),
+                 r.get("eps_tot_eq8"))
+
+
+def squash_figure(smk) -> None:
+    """Target vs the first, improved and joint squash designs and the S16 bulbs (Fig. 4c-d, S16)."""
+    rec = json.loads(Path(smk.input.figure).read_text())
+    shapes_ = {k: SquashShape.from_record(v) for k, v in rec["shapes"].items()}
+    bulbs = {"per-row $w_e$": rec["bulbs"]["per_row"],
+             f"constant $w_e$ = {rec['constant_w_e_mm']:g} mm": rec["bulbs"]["constant"]}
+    fig = plot_squash(load_squash_target(smk.input.target), shapes_, rec["mismatch_mm"], rec["R_mm"], bulbs)
+    save_figure(fig, smk.output.png, smk.output.pdf)
+
+
+def calabash_figure(smk) -> None:
+    """Target vs the calabash without and with strips, and its design map (Fig. S19)."""
+    rec = json.loads(Path(smk.input.figure).read_text())
+    save_figure(plot_calabash(load_target(smk.input.target, "axisymmetric"), rec), smk.output.png, smk.output.pdf)
+
+
+def supercell_figure(smk) -> None:
+    """FE supercells against Eq. 8 (Fig. S15), from the supercell table."""
+    save_figure(plot_supercell(pd.read_csv(smk.input.csv)), smk.output.png, smk.output.pdf)
