@@ -108,6 +108,8 @@ designs:                    # inverse design (Eqs. 1-6): rules design (one per n
     de_maxiter: 300         # generations
     de_popsize: 10          # population = de_popsize x variables
     log_every: 500          # a progress line every this many iterations
+    smoothness_weights: [10, 3, 1, 0.3, 0.1, 0.03]  # axisymmetric: w of f + w sum (dH/L^2 + ddelta1/L^2) over neighbouring rows, tried largest first ([]: off)
+    smoothness_tolerance_mm: 0.1  # keep the first w whose plain objective is within this of the unregularised optimum
   resolution:               # jar mismatch over n_z x n_phi (Fig. S12); target scaled with R
     design: jar
     n_z: [4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14]
@@ -142,6 +144,10 @@ removal:                    # removal strategies (Fig. 4c-d, S15-S16, S19): rule
   max_removed_per_side: 1   # whole cells removed per side (at +-90 deg from the stiff cell) in a neck row
   constant_w_e_mm: 2.53     # Fig. S16: one strip width for every strip row (the paper's worked example)
   n_phi: 16                 # cells around of the supercell's pressure (R, eps_phi_e of Eq. 8)
+  strip_model: eq8          # strip rows' strains in the squash and calabash: eq8 (the paper's) | supercell (tables/strip_strains.csv)
+  strip_table:              # grid of the S15b supercell table (rules strip_point, strip_table): covers the designs' strip rows
+    H_over_L: [0.5, 0.75, 1.0]
+    delta1_over_L: [0.02, 0.04, 0.06, 0.08, 0.10, 0.12, 0.14, 0.16, 0.18]
   squash:
     target: resources/targets/squash.csv
     bulb_rows: 16           # Eq. 1 + strips
@@ -164,3 +170,10 @@ column:                     # FE check of the axisymmetric designs (DESIGN.md se
   reference_cells: true     # also solve each row as a periodic cell on the column's mesh (superposition without table interpolation)
   load_steps: 8             # the column follows the load path: its first increments (solver.load_steps is the cells')
   mesh_factors: {squash: 2.0, calabash: 2.0}  # per design, a mesh_factor replacing the one above (e.g. calabash: 2.0: 20 rows x 2 cells)
+
+fe_loop:                    # FE-true designs (rule fe_loop): correct each checked design's rows by its column FE, redesign
+  max_iterations: 3         # column solves after the check's (each one the column's cost)
+  goal_max_mm: 1.0          # stop when every FE row (and the top) is within this of the target ...
+  goal_rms_mm: 0.5          # ... and their rms within this
+  min_improvement: 0.05     # stop when the rms falls by less than 5 %
+  relaxation: 1.0           # fraction of each new correction taken

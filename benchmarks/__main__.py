@@ -2,7 +2,7 @@
 
 import sys
 
-from . import cell_solve, felupe_compare, ring_solve, scaling, solvers
+from . import cell_solve, fe_loop, felupe_compare, ring_solve, scaling, solvers
 
 if __name__ == "__main__":
     cell_solve.main()
@@ -10,6 +10,7 @@ if __name__ == "__main__":
     solvers.main()
     scaling.main()
     ring_solve.main()
+    fe_loop.main()
     if "--full-study" in sys.argv[1:]:
         from . import full_study
 

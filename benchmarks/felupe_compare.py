@@ -20,11 +20,11 @@ term is solved for).  Both sides use
   (it writes ``mu/2 tr C`` rather than ``mu/2 (tr C - 3)``), which is
   subtracted; :func:`density_check` compares ``W``, ``P`` and ``A`` at random ``F``;
 * the same periodicity: ``u = T w + (Fbar - I) X`` with ``T`` a 0/1 matrix
-  from our master numbering (:func:`kirigami.fem.periodic_masters`, the
+  from our master numbering (:func:`kirigami.fem.assembly.periodic_masters`, the
   plastic master nearest the cell's centre pinned, as in ``SheetProblem``);
   FElupe's ``SolidBody`` assembles the full vector and matrix, Newton runs on
   ``T^T r`` and ``T^T K T``;
-* the same linear solver (``kirigami.linsolve.DirectSolver("auto")``: PARDISO
+* the same linear solver (``kirigami.fem.linsolve.DirectSolver("auto")``: PARDISO
   when installed, else SuperLU) and the same stopping rule,
   ``|r_reduced| <= rtol |r_reduced(affine start)|``.
 
@@ -54,15 +54,12 @@ import scipy.sparse as sp
 from kirigami.fem import assembly as kfem
 from kirigami.fem import linsolve
 from kirigami.fem.newton import NewtonSettings, solve_path
+from kirigami.models import cell
 from kirigami.models.sheet import Materials, SheetProblem, affine_kinematics
 
 from .common import default_config, record
 
 RTOL = 1e-8
-
-
-def _materials(cfg: dict) -> Materials:
-    return dataclasses.replace(Materials.from_config(cfg), elastomer_model="smeared")
 
 
 def _fbar(stretch) -> np.ndarray:
@@ -214,7 +211,7 @@ def compare(sheet_mesh, cfg: dict, stretch) -> dict:
     times (see :func:`ours_solve`, :func:`felupe_solve`), unknowns and Newton
     iterations, and :func:`density_check`.
     """
-    mats = _materials(cfg)
+    mats = dataclasses.replace(Materials.from_config(cfg), elastomer_model="smeared")  # the plastic term only
     a = ours_solve(sheet_mesh, mats, stretch)
     b = felupe_solve(sheet_mesh, mats, stretch)
     p = a["problem"]  # the same masters and pin as ours
@@ -242,8 +239,6 @@ def main(H_over_L: float = 1.0, d1_over_L: float = 0.10, stretch=(1.05, 0.0, 1.0
     """``repeats`` comparisons on the cell's mesh (``sizes``: overrides of ``cfg["mesh"]``, e.g.
     ``{"size_hinge_mm": 0.1}``); times are medians, each side timed as its ``*_solve`` says
     (mesh generation excluded).  Records the figures in ``results/benchmarks/benchmarks.json``."""
-    from kirigami.models import cell
-
     cfg = default_config()
     cfg["mesh"].update(sizes or {})
     sm = cell.build_mesh(cfg, H_over_L, d1_over_L)

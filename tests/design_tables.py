@@ -34,18 +34,27 @@ def fixture_ring(delta1_over_L):
     return 0.05 + 0.45 * c**1.5, 0.15 * c**2
 
 
-def write_cell_table(path: Path, failed=()) -> Path:
-    """The fixture cell table on the config grid; ``failed``: (H/L, d) points flagged not converged."""
+def write_cell_table(path: Path, failed=(), noise: float = 0.0, seed: int = 0) -> Path:
+    """The fixture cell table on the config grid; ``failed``: (H/L, d) points flagged not converged;
+    ``noise``: every strain times ``1 + noise x`` with ``x`` uniform in ``[-1, 1]`` (a fixed pattern of ``seed``)."""
     H, D = np.meshgrid(H_GRID, D_GRID, indexing="ij")
     ez, ep = fixture_cell_strains(H, D)
+    if noise:
+        x = np.random.default_rng(seed).uniform(-1.0, 1.0, size=(2,) + H.shape)
+        ez, ep = ez * (1 + noise * x[0]), ep * (1 + noise * x[1])
     df = pd.DataFrame({"H_over_L": H.ravel(), "delta1_over_L": D.ravel(), "eps_z": ez.ravel(),
                        "eps_phi": ep.ravel(), "converged": True, "newton_steps": 7})
+    mark_failed(df, failed).to_csv(path, index=False)
+    return Path(path)
+
+
+def mark_failed(df: pd.DataFrame, failed) -> pd.DataFrame:
+    """The table ``df`` with the points ``failed = [(H/L, delta1/L), ...]`` marked as not converged."""
     for h, d in failed:
         k = np.flatnonzero(np.isclose(df["H_over_L"], h) & np.isclose(df["delta1_over_L"], d))
         df.loc[k, "converged"] = False
         df.loc[k, ["eps_z", "eps_phi"]] = np.nan
-    df.to_csv(path, index=False)
-    return Path(path)
+    return df
 
 
 def write_ring_table(path: Path, failed=()) -> Path:

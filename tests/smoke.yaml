@@ -56,6 +56,9 @@ balloons:
   rows: 4
   delta1_over_L: 0.02
 removal:
+  strip_table:
+    H_over_L: [0.5, 1.0]
+    delta1_over_L: [0.02, 0.18]
   squash:
     target: resources/targets/squash.csv
     bulb_rows: 4
@@ -76,3 +79,10 @@ column:
   reference_cells: false
   load_steps: 8
   mesh_factors: {}
+
+fe_loop:                    # one corrected redesign of the smoke jar (a coarse column solve, about a minute)
+  max_iterations: 1
+  goal_max_mm: 1.0
+  goal_rms_mm: 0.5
+  min_improvement: 0.05
+  relaxation: 1.0

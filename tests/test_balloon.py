@@ -1,4 +1,4 @@
-"""The Fig. 1e-g balloons and the non-planar centre line (kirigami.balloon), on the fixture tables."""
+"""The Fig. 1e-g balloons and the non-planar centre line (kirigami.design.balloons), on the fixture tables."""
 
 import json
 from types import SimpleNamespace

@@ -16,8 +16,11 @@ from design_tables import (D_GRID, H_GRID, fast_config, fixture_cell_strains, fi
                            write_ring_table)
 from kirigami import cli
 from kirigami.design.forward import axisymmetric_rows, path_rows, polyline_distance
-from kirigami.design.optimisers import best_run, optimise
+from kirigami.design.designs import build_design
+from kirigami.design.optimisers import best_run, optimise, refine
 from kirigami.design.problems import PENALTY, AxisymmetricProblem, DesignError, PathProblem
+from kirigami.design.settings import DesignSpec
+from kirigami.design.smoothness import Regularised, regularise, roughness
 from kirigami.design.resolution import ResolutionStudy, resolution_table
 from kirigami.pipeline.design import run_design
 from kirigami.pipeline.step import save_figure
@@ -225,6 +228,83 @@ def test_rows_on_failed_points_are_penalised_and_avoided(tmp_path):
         assert r.objective < PENALTY and p.terms(r.u)["invalid_rows"] == 0
 
 
+# --------------------------------------------------------------------------- smoothness (issue 14, item 4)
+
+#: a small target with a flat valley: 5 rows x 2 variables against 6 conditions, met exactly by these rows
+SMALL_JAR = ([1.0, 1.25, 1.5, 1.25, 1.0], [0.08, 0.06, 0.05, 0.06, 0.08])
+
+
+def _small_design(cells, **optimisers):
+    cfg = fast_config()
+    cfg["designs"]["optimisers"].update(optimisers)
+    return build_design(DesignSpec.from_config("small", "axisymmetric", 5, 25, cfg), _known_jar(cells, *SMALL_JAR),
+                        cells, None)
+
+
+def _largest_move(a, b) -> float:
+    ra, rb = a.rows(), b.rows()
+    return float(max(np.abs(ra["H_over_L"] - rb["H_over_L"]).max(),
+                     np.abs(ra["delta1_over_L"] - rb["delta1_over_L"]).max()))
+
+
+def test_regularised_design_of_a_small_target_is_stable(cells, tmp_path):
+    """Issue 14's test: perturbing the cell table by 1e-6 (relative, a fixed random pattern) moves no row of
+    the regularised design by more than 0.01 in H/L or delta1/L.  Without the term the kept design is
+    just one point of the valley: two optimisers' optima differ by far more than that, and regularising
+    either of them gives the same rows."""
+    noisy = load_cell_table(write_cell_table(tmp_path / "noisy.csv", noise=1e-6, seed=14))
+    assert 0 < np.nanmax(np.abs(noisy.strains(1.1, 0.07)[0] / cells.strains(1.1, 0.07)[0] - 1)) < 2e-6
+    a, b = _small_design(cells), _small_design(noisy)
+    assert a.smoothness["enabled"] and b.smoothness["enabled"]
+    assert _largest_move(a, b) < 0.01
+    # unregularised: the valley is wide (the optimisers' own optima differ) ...
+    plain = _small_design(cells, smoothness_weights=[], methods=["nelder-mead", "lbfgsb-multistart"])
+    assert not plain.smoothness["enabled"]
+    p = plain.problem
+    u_nm, u_lb = plain.runs["nelder-mead"].u, plain.runs["lbfgsb-multistart"].u
+    assert p.objective(u_nm) < 1e-3 and p.objective(u_lb) < 1e-3
+    assert np.abs(np.subtract(p.decode(u_nm), p.decode(u_lb))).max() > 0.05
+    # ... and the smoothness term picks one point of it, whichever optimum it starts from
+    settings = fast_config()["designs"]["optimisers"]
+    v_nm, _ = regularise(p, u_nm, settings)
+    v_lb, _ = regularise(p, u_lb, settings)
+    assert np.abs(np.subtract(p.decode(v_nm), p.decode(v_lb))).max() < 0.01
+
+
+def test_regularised_design_stays_within_the_tolerance_of_the_optimum(cells):
+    d = _small_design(cells)
+    rec = d.smoothness
+    best = d.runs[d.best]
+    assert rec["objective_before_mm"] == pytest.approx(best.objective)
+    assert rec["objective_after_mm"] == pytest.approx(d.objective)
+    assert d.objective <= best.objective + rec["tolerance_mm"] and rec["tolerance_mm"] == 0.1
+    assert rec["weight"] == max(t["weight"] for t in rec["tried"] if t["within_tolerance"])
+    # the kept design is the regularised one: its rows, not the best run's
+    assert not np.array_equal(d.u, best.u)
+    np.testing.assert_allclose(d.rows()["H_over_L"], d.problem.decode(d.u)[0])
+    # a tolerance no weight meets keeps the optimum itself
+    tight = _small_design(cells, smoothness_tolerance_mm=0.0, smoothness_weights=[1000.0])
+    assert not tight.smoothness["enabled"] and np.array_equal(tight.u, tight.runs[tight.best].u)
+
+
+def test_smoothness_term_lowers_the_roughness(cells):
+    d = _small_design(cells)
+    rec, p = d.smoothness, d.problem
+    assert rec["roughness_after"] == pytest.approx(roughness(p, d.u))
+    assert rec["roughness_after"] < 0.5 * rec["roughness_before"]
+    for k in ("H_over_L", "delta1_over_L"):
+        assert rec["max_change_after"][k] < rec["max_change_before"][k]
+    # rho by hand: rows H/L 1, 1.5 and delta1/L 0.02, 0.18 on spans 1.5, 0.16: (0.5/1.5)^2 + 1^2
+    two = AxisymmetricProblem(_known_jar(cells, [1.0, 1.5], [0.02, 0.18]), cells, 2, 25, L)
+    u = two.encode([1.0, 1.5], [0.02, 0.18])
+    assert roughness(two, u) == pytest.approx(1 / 9 + 1.0)
+    assert Regularised(two, 3.0).objective(u) == pytest.approx(two.objective(u) + 3.0 * (1 / 9 + 1.0))
+    # refine: L-BFGS-B from one start only, a Run like the others
+    run = refine(Regularised(p, rec["weight"]), d.runs[d.best].u, fast_config()["designs"]["optimisers"])
+    assert run.name == "lbfgsb-refine" and run.evaluations > 0
+    assert run.objective == pytest.approx(Regularised(p, rec["weight"]).objective(run.u))
+
+
 def test_path_needs_the_ring_size(tables_dir):
     cfg = fast_config()
     with pytest.raises(DesignError, match="ring.n_cells = 8"):
@@ -264,6 +344,11 @@ def test_run_design_writes_every_output(tables_dir, tmp_path):
                       tmp_path / "figures" / "jar", cell_table=tables_dir / "cell_strains.csv")
     rows, s = _check_outputs(out, tmp_path / "figures" / "jar", "axisymmetric", 4, 25)
     assert s["P_kPa"] == pytest.approx(6.4, abs=0.05)
+    sm = s["smoothness"]
+    assert {"weight", "objective_before_mm", "objective_after_mm", "roughness_before", "roughness_after",
+            "max_change_before", "max_change_after", "tried"} <= set(sm)
+    assert s["objective"] == pytest.approx(sm["objective_after_mm"])
+    assert sm["objective_after_mm"] <= sm["objective_before_mm"] + 0.1
     assert rows["H_mm"].between(6, 24).all() and rows["delta1_over_L"].between(0.02, 0.18).all()
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import json
 import re
 import subprocess
@@ -11,11 +12,12 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
+import pandas as pd
 import pytest
 import shapely
 import yaml
 
-from design_tables import fast_config, write_cell_table, write_ring_table
+from design_tables import fast_config, mark_failed, write_cell_table, write_ring_table
 from kirigami.design import joint_squash, neck, strip_rows
 from kirigami.design.forward import polyline_distance
 from kirigami.design.problems import AxisymmetricProblem, PathProblem
@@ -23,7 +25,8 @@ from kirigami.geometry import strips
 from kirigami.geometry.cut_file import write_svg
 from kirigami.geometry.sheet import Sheet
 from kirigami.inputs import targets
-from kirigami.inputs.tables import load_cell_table, load_ring_table
+from kirigami.inputs.config import ConfigError, validate
+from kirigami.inputs.tables import TableError, load_cell_table, load_ring_table, load_strip_table
 from kirigami.inputs.targets import Target, TargetError, load_target
 from kirigami.models.strip_removal import eps_total
 from kirigami.pipeline import removal as stage
@@ -281,3 +284,107 @@ def test_squash_and_calabash_end_to_end(tables, cfg, tmp_path):
     k = json.loads(ca_out["summary"].read_text())
     assert k["strip_rows"] and k["improved"]["shape_mismatch_mm"] < k["first"]["shape_mismatch_mm"]
     assert k["n_phi"] == 16 and k["n_rows"] == 10
+
+
+# --------------------------------------------------------------------------- the strip table (removal.strip_model: supercell)
+
+
+def _strip_fn(H, d):
+    """A synthetic strip table, bilinear in (H/L, delta1/L) so that its interpolation is exact."""
+    return 0.1 + 0.2 * H - 0.5 * d + 0.3 * H * d, 1.0 + 0.1 * H - 2.0 * d + 0.4 * H * d
+
+
+def write_strip_table(path: Path, failed=(), Hs=(0.5, 0.75, 1.0), ds=(0.02, 0.06, 0.10, 0.14, 0.18)) -> Path:
+    H, D = np.meshgrid(np.array(Hs), np.array(ds), indexing="ij")
+    ez, ep = _strip_fn(H, D)
+    df = pd.DataFrame({"H_over_L": H.ravel(), "delta1_over_L": D.ravel(),
+                       "strip_width_mm": strips.strip_width(D.ravel() * L, L, B, "paper"),
+                       "eps_z": ez.ravel(), "eps_phi": ep.ravel(), "converged": True})
+    mark_failed(df, failed).to_csv(path, index=False)
+    return Path(path)
+
+
+def test_strip_table_interpolates_bilinearly(tmp_path):
+    t = load_strip_table(write_strip_table(tmp_path / "s.csv", failed=[(1.0, 0.18)]))
+    assert t.bounds == ((0.5, 1.0), (0.02, 0.18))
+    H, d = np.array([0.5, 0.61, 0.9, 0.77]), np.array([0.02, 0.033, 0.11, 0.179])
+    ez, ep = t.strains(H, d)
+    hz, hp = _strip_fn(H, d)
+    np.testing.assert_allclose(ez[:3], hz[:3], rtol=1e-12)
+    np.testing.assert_allclose(ep[:3], hp[:3], rtol=1e-12)
+    assert np.isnan(ez[3]) and np.isnan(ep[3])           # in the rectangle of the failed point
+    assert np.all(np.isnan(t.strains([1.1, 0.7], [0.1, 0.19])))   # outside the grid: nothing extrapolated
+    np.testing.assert_allclose(t.strip_width_mm[0], strips.strip_width(np.array([0.02, 0.06, 0.1, 0.14, 0.18]) * L, L, B))
+
+
+@pytest.mark.parametrize("edit, match", [
+    (lambda df: df.drop(columns="strip_width_mm"), "lacks the column"),
+    (lambda df: df.iloc[1:], "not full"),
+    (lambda df: df.assign(strip_width_mm=-1.0), "strip_width_mm = -1 < 0"),
+    (lambda df: df.assign(eps_phi=df["eps_phi"].astype(object).where(df.index != 2, "x")), "is not a number"),
+    (lambda df: df.assign(converged="maybe"), "not a boolean"),
+    (lambda df: df[df["H_over_L"] == 0.5], "at least two H/L"),
+])
+def test_strip_table_refuses_a_malformed_file(tmp_path, edit, match):
+    path = write_strip_table(tmp_path / "s.csv")
+    edit(pd.read_csv(path)).to_csv(path, index=False)
+    with pytest.raises(TableError, match=match) as err:
+        load_strip_table(path)
+    assert "strip table" in str(err.value)
+
+
+@pytest.mark.parametrize("path, value, field", [
+    (("removal", "strip_model"), "fe", "removal.strip_model"),
+    (("removal", "strip_table", "H_over_L"), [0.5, 2.5], "removal.strip_table.H_over_L[1]"),
+    (("removal", "strip_table", "delta1_over_L"), [0.1], "removal.strip_table.delta1_over_L"),
+])
+def test_strip_model_config_is_validated(cfg, path, value, field):
+    c = copy.deepcopy(cfg)
+    node = c
+    for k in path[:-1]:
+        node = node[k]
+    node[path[-1]] = value
+    with pytest.raises(ConfigError, match=re.escape(f"config field '{field}'")):
+        validate(c)
+    assert cfg["removal"]["strip_model"] == "eq8"   # the study's default: the paper's Eq. 8
+
+
+def test_strip_rows_read_the_strip_table(tables, hoop, tmp_path):
+    cells = load_cell_table(tables[0])
+    st = load_strip_table(write_strip_table(tmp_path / "s.csv"))
+    t = Target("axisymmetric", np.array([[50.0, 0.0], [50.0, 100.0]]))
+    flags = np.array([True, False, True])
+    eq8 = strip_rows.StripAxisymmetricProblem(t, cells, 3, 16, L, flags, hoop, B, "paper")
+    fe = strip_rows.StripAxisymmetricProblem(t, cells, 3, 16, L, flags, hoop, B, "paper", strip_table=st)
+    # the strip rows' bounds are the strip table's grid, the other rows keep the cell table's
+    np.testing.assert_allclose(fe.hi, [1.0, 2.0, 1.0, 0.18, 0.18, 0.18])
+    Hl, d = np.array([0.6, 1.4, 0.9]), np.array([0.05, 0.1, 0.13])
+    a, b = fe.predict(fe.encode(Hl, d)), eq8.predict(eq8.encode(Hl, d))
+    ez, ep = _strip_fn(Hl, d)
+    np.testing.assert_allclose(a["eps_phi"], np.where(flags, ep, b["eps_phi"]), rtol=1e-12)
+    np.testing.assert_allclose(a["eps_z"], np.where(flags, ez, b["eps_z"]), rtol=1e-12)
+    np.testing.assert_allclose(a["h_mm"], Hl * L * (1 + a["eps_z"]), rtol=1e-12)  # the supercell's eps_z sets h
+    np.testing.assert_allclose(a["w_e_mm"], b["w_e_mm"])
+    np.testing.assert_allclose(a["r_mm"], fe.R * (1 + a["eps_phi"]), rtol=1e-12)
+    with pytest.raises(strips.RemovalError, match="constant w_e"):
+        strip_rows.StripAxisymmetricProblem(t, cells, 3, 16, L, flags, hoop, B, "paper", 2.0, strip_table=st)
+    with pytest.raises(strips.RemovalError, match="tip_to_tip"):
+        strip_rows.StripAxisymmetricProblem(t, cells, 3, 16, L, flags, hoop, B, "tip_to_tip", strip_table=st)
+
+
+def test_calabash_with_the_supercell_strip_model(tables, cfg, tmp_path):
+    st = write_strip_table(tmp_path / "s.csv")
+    c = {**cfg, "removal": {**cfg["removal"], "strip_model": "supercell",
+                             "calabash": {**cfg["removal"]["calabash"], "rows": 10}}}
+    out = {k: tmp_path / f for k, f in (("design", "design.csv"), ("first", "design_first.csv"),
+                                        ("summary", "summary.json"), ("pattern", "cut.svg"), ("shape", "shape.vtp"),
+                                        ("figure", "figure.json"))}
+    stage.calabash(_job({"target": TARGETS / "calabash.csv", "cell_table": tables[0], "strip_table": st}, out, c))
+    k = json.loads(out["summary"].read_text())
+    assert k["strip_model"] == "supercell" and k["tables"]["strip"]["path"] == str(st) and k["strip_rows"]
+    rows = pd.read_csv(out["design"])
+    s = rows[rows["strip_removed"]]
+    ez, ep = _strip_fn(s["H_over_L"].to_numpy(), s["delta1_over_L"].to_numpy())
+    np.testing.assert_allclose(s["eps_phi"], ep, rtol=1e-9)
+    np.testing.assert_allclose(s["eps_z"], ez, rtol=1e-9)
+    assert s["H_over_L"].max() <= 1.0 + 1e-12

@@ -1,4 +1,4 @@
-"""Off-screen renders (kirigami.render): the cut file read back, wrapped on the cylinder, a picture that is not blank."""
+"""Off-screen renders (kirigami.plots.render): the cut file read back, wrapped on the cylinder, a picture that is not blank."""
 
 import json
 from pathlib import Path

@@ -33,6 +33,7 @@ from kirigami.inputs.config import ROOT, ConfigError
 from kirigami.inputs.tables import TableError
 from kirigami.inputs.targets import TargetError
 from kirigami.pipeline.design import design_figure_files, design_files, design_warnings, load_design_inputs
+from kirigami.pipeline.fe_loop import fe_check_design
 
 
 class UsageError(ValueError):
@@ -85,6 +86,9 @@ def add_design_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--name", help="design name (default: the target file's stem)")
     p.add_argument("--methods", help="comma-separated optimisers (default: the config's designs.optimisers.methods)")
     p.add_argument("--log", help="log file (default: standard error)")
+    p.add_argument("--fe-check", action="store_true", dest="fe_check",
+                   help="axisymmetric only: solve the design's column FE and close the design against it (the FE-true "
+                        "loop; minutes: one column solve per iteration, config section fe_loop)")
 
 
 def _staged_design(spec: DesignSpec, target: Path, out: Path, cell, ring) -> Design:
@@ -117,6 +121,9 @@ def run_design_command(args: argparse.Namespace) -> int:
         ring = _existing_file(ring, "ring table (--ring-table)")
         # the cell table only sets the tube's radius of a path design: optional
         cell = cell if cell.is_file() else None
+        if args.fe_check:
+            raise UsageError("--fe-check: the FE-true loop closes axisymmetric designs (the column FE); a path "
+                             "design has no column check yet")
         if args.n_phi != cfg["ring"]["n_cells"]:
             raise UsageError(f"--n-phi {args.n_phi}: a path design uses the ring table of ring.n_cells = "
                              f"{cfg['ring']['n_cells']} cells; pass --n-phi {cfg['ring']['n_cells']}")
@@ -137,8 +144,18 @@ def run_design_command(args: argparse.Namespace) -> int:
             if args.log:
                 log.warning("%s", w)
         design = _staged_design(spec, target, out, cell, ring)
-    objs = ", ".join(f"{k} {r.objective:.4g}" for k, r in design.runs.items())
-    print(f"design {name}: kept {design.best}; objectives (mm): {objs}; outputs in {out}")
+        objs = ", ".join(f"{k} {r.objective:.4g}" for k, r in design.runs.items())
+        print(f"design {name}: kept {design.best}; objectives (mm): {objs}; outputs in {out}")
+        if args.fe_check:
+            s = fe_check_design(cfg, name, out, target, cell, args.n_phi)
+            design_figure_files(name, out / "design.csv", out / "summary.json", out / f"{name}.png", out / f"{name}.pdf",
+                                [out / f for f in ("column_check.csv", "fe_column_check.csv", "fe_design.csv",
+                                                   "fe_loop.json")])
+            b = s["fe_target_before"]
+            print(f"design {name}: column FE to target max {b['fe_target_max_mm']:.3g} mm, rms "
+                  f"{b['fe_target_rms_mm']:.3g} mm; after the FE-true loop (iteration "
+                  f"{s['fe_loop']['kept_iteration']}) max {s['fe_target_max_mm']:.3g} mm, rms "
+                  f"{s['fe_target_rms_mm']:.3g} mm: {out}/fe_design.csv")
     return 0
 
 

@@ -32,6 +32,42 @@ rule column_check:
         "../scripts/column.py"
 
 
+rule fe_loop:
+    """The FE-true design: the table design corrected by its column FE and redesigned until the FE meets the target."""
+    conda:
+        "../envs/kirigami.yaml"
+    input:
+        design=f"{OUT}/designs/{{name}}/design.csv",
+        check_csv=f"{OUT}/designs/{{name}}/column_check.csv",
+        check_json=f"{OUT}/designs/{{name}}/column_check.json",
+        target=lambda wc: COLUMN_SPECS[wc.name]["target"],
+        cell_table=f"{OUT}/tables/cell_strains.csv",
+        strip_table=lambda wc: [f"{OUT}/tables/strip_strains.csv"] if config["removal"]["strip_model"] == "supercell" else [],
+    output:
+        design=f"{OUT}/designs/{{name}}/fe_design.csv",
+        csv=f"{OUT}/designs/{{name}}/fe_column_check.csv",
+        json=f"{OUT}/designs/{{name}}/fe_loop.json",
+        pattern=f"{OUT}/designs/{{name}}/fe_cut_pattern.svg",
+    wildcard_constraints:
+        name="|".join(COLUMN_DESIGNS) or "no-column-design",
+    log:
+        f"{OUT}/logs/fe_loop/{{name}}.log",
+    benchmark:
+        f"{OUT}/benchmarks/fe_loop/{{name}}.tsv"
+    params:
+        n_phi=lambda wc: COLUMN_SPECS[wc.name]["n_phi"],
+        rows=lambda wc: config["column"]["row_ranges"].get(wc.name),
+        cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "column", "fe_loop",
+                    "removal", "designs"),
+    threads: 1
+    resources:
+        mem_mb=7000,
+        runtime=120,
+    priority: 10
+    script:
+        "../scripts/fe_loop.py"
+
+
 rule design_summary:
     conda:
         "../envs/kirigami.yaml"
@@ -39,6 +75,7 @@ rule design_summary:
     input:
         summary=f"{OUT}/designs/{{name}}/design_summary.json",
         column=lambda wc: [f"{OUT}/designs/{wc.name}/column_check.json"] if wc.name in COLUMN_DESIGNS else [],
+        fe_loop=lambda wc: [f"{OUT}/designs/{wc.name}/fe_loop.json"] if wc.name in COLUMN_DESIGNS else [],
     output:
         f"{OUT}/designs/{{name}}/summary.json",
     wildcard_constraints:
@@ -58,6 +95,8 @@ rule superposition_figure:
     input:
         csvs=expand(f"{OUT}/designs/{{name}}/column_check.csv", name=COLUMN_DESIGNS),
         jsons=expand(f"{OUT}/designs/{{name}}/column_check.json", name=COLUMN_DESIGNS),
+        fe_csvs=expand(f"{OUT}/designs/{{name}}/fe_column_check.csv", name=COLUMN_DESIGNS),
+        fe_jsons=expand(f"{OUT}/designs/{{name}}/fe_loop.json", name=COLUMN_DESIGNS),
         targets=[COLUMN_SPECS[n]["target"] for n in COLUMN_DESIGNS],
         code=plot_code("column"),
     output:
@@ -78,5 +117,6 @@ rule superposition_figure:
 
 if COLUMN_DESIGNS:
     ALL_TARGETS += expand(f"{OUT}/designs/{{name}}/{{f}}", name=COLUMN_DESIGNS,
-                          f=["column_check.csv", "column_check.json", "column.vtu", "column_profile.vtu"])
+                          f=["column_check.csv", "column_check.json", "column.vtu", "column_profile.vtu",
+                             "fe_design.csv", "fe_column_check.csv", "fe_loop.json", "fe_cut_pattern.svg"])
     ALL_TARGETS += [f"{OUT}/figures/superposition.png", f"{OUT}/figures/superposition.pdf"]

@@ -51,6 +51,8 @@ def _column_spec(name):
 
 COLUMN_SPECS = {n: s for n in config["column"]["designs"] if (s := _column_spec(n)) is not None}
 COLUMN_DESIGNS = list(COLUMN_SPECS)
+# what a column-checked design's figure overlays: its column FE before and after the FE-true loop
+FE_FIGURE_FILES = ["column_check.csv", "fe_column_check.csv", "fe_design.csv", "fe_loop.json"]
 
 
 PLOTS_DIR = Path(kplots.__file__).parent

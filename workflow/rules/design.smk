@@ -33,6 +33,7 @@ rule design_figure:
     input:
         design=f"{OUT}/designs/{{name}}/design.csv",
         summary=f"{OUT}/designs/{{name}}/design_summary.json",
+        fe=lambda wc: [f"{OUT}/designs/{wc.name}/{f}" for f in FE_FIGURE_FILES] if wc.name in COLUMN_DESIGNS else [],
         code=plot_code("design"),
     output:
         png=report(f"{OUT}/figures/{{name}}.png", caption="../report/design.rst", category="Inverse design", labels={"design": "{name}"}),

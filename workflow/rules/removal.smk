@@ -4,6 +4,11 @@
 
 SUPERCELL_CASES = ["intact", "cell", "pair"]
 SUPERCELL_POINTS = [(float(h), float(d)) for h, d in config["removal"]["supercell"]["cells"]]
+# the strip table (S15b supercells over the strip rows' grid); the designs read it with removal.strip_model: supercell
+STRIP_TAGS = [kconfig.point_tag(H, d) for H in config["removal"]["strip_table"]["H_over_L"]
+              for d in config["removal"]["strip_table"]["delta1_over_L"]]
+STRIP_INPUT = ({"strip_table": f"{OUT}/tables/strip_strains.csv"}
+               if config["removal"]["strip_model"] == "supercell" else {})
 
 
 rule squash:
@@ -13,6 +18,7 @@ rule squash:
         target=config["removal"]["squash"]["target"],
         cell_table=f"{OUT}/tables/cell_strains.csv",
         ring_table=f"{OUT}/tables/ring.csv",
+        **STRIP_INPUT,
     output:
         design=f"{OUT}/designs/squash/design.csv",
         first=f"{OUT}/designs/squash/design_first.csv",
@@ -64,6 +70,7 @@ rule calabash:
     input:
         target=config["removal"]["calabash"]["target"],
         cell_table=f"{OUT}/tables/cell_strains.csv",
+        **STRIP_INPUT,
     output:
         design=f"{OUT}/designs/calabash/design.csv",
         first=f"{OUT}/designs/calabash/design_first.csv",
@@ -146,6 +153,46 @@ rule supercell_table:
         "../scripts/removal.py"
 
 
+rule strip_point:
+    conda:
+        "../envs/kirigami.yaml"
+    output:
+        f"{OUT}/strips/strip_H{{H}}_d{{d}}.json",
+    log:
+        f"{OUT}/logs/strip_point/H{{H}}_d{{d}}.log",
+    benchmark:
+        f"{OUT}/benchmarks/strip_point/H{{H}}_d{{d}}.tsv"
+    params:
+        cfg={**section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver"),
+             "removal": {"strip_rule": config["removal"]["strip_rule"]}},
+    threads: 1
+    resources:
+        mem_mb=1500,
+        runtime=10,
+    priority: 20
+    script:
+        "../scripts/removal.py"
+
+
+rule strip_table:
+    conda:
+        "../envs/kirigami.yaml"
+    input:
+        expand(f"{OUT}/strips/strip_{{tag}}.json", tag=STRIP_TAGS),
+    output:
+        csv=f"{OUT}/tables/strip_strains.csv",
+    log:
+        f"{OUT}/logs/strip_table.log",
+    benchmark:
+        f"{OUT}/benchmarks/strip_table.tsv"
+    resources:
+        mem_mb=500,
+        runtime=5,
+    priority: 20
+    script:
+        "../scripts/removal.py"
+
+
 rule supercell_figure:
     conda:
         "../envs/kirigami.yaml"
@@ -173,3 +220,4 @@ ALL_TARGETS += [
 ]
 ALL_TARGETS += [f"{OUT}/figures/{name}.{ext}" for name in ("squash", "calabash") for ext in ("png", "pdf")]
 ALL_TARGETS += [f"{OUT}/tables/supercell_removal.csv", f"{OUT}/figures/supercell_removal.png"]
+ALL_TARGETS += [f"{OUT}/tables/strip_strains.csv"]

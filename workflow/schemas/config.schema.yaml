@@ -5,7 +5,7 @@ description: >
 type: object
 additionalProperties: false
 required: [out_dir, geometry, plastic, elastomer, interface, load, mesh, mesh_convergence, solver, cell_grid,
-           k_sensitivity, calibration, ring, strip, designs, balloons, render, removal, column]
+           k_sensitivity, calibration, ring, strip, designs, balloons, render, removal, column, fe_loop]
 
 $defs:
   H_over_L:
@@ -251,6 +251,12 @@ properties:
           de_maxiter: {type: integer, minimum: 1, maximum: 1000000, description: "differential-evolution generations"}
           de_popsize: {type: integer, minimum: 2, maximum: 1000, description: "differential-evolution population per variable"}
           log_every: {type: integer, minimum: 1, maximum: 10000000, description: "iterations between progress lines in the log"}
+          smoothness_weights:
+            type: array
+            uniqueItems: true
+            items: {type: number, exclusiveMinimum: 0, maximum: 1000000}
+            description: "weights w (mm per unit^2) of the smoothness term w sum_i (dH/L)^2 + (ddelta1/L)^2 of an axisymmetric design, tried largest first; the first within smoothness_tolerance_mm is kept; [] turns it off"
+          smoothness_tolerance_mm: {type: number, minimum: 0, maximum: 1000, description: "how far the regularised design's plain objective (Eq. 1, mm) may exceed the unregularised optimum's"}
       resolution:
         type: object
         additionalProperties: false
@@ -316,7 +322,7 @@ properties:
   removal:
     type: object
     additionalProperties: false
-    required: [strip_rule, reach_fraction, max_removed_per_side, constant_w_e_mm, n_phi, squash, calabash, supercell]
+    required: [strip_rule, reach_fraction, max_removed_per_side, constant_w_e_mm, n_phi, strip_model, strip_table, squash, calabash, supercell]
     description: removal strategies (rules squash, calabash, supercell_point, supercell_table; docs/sections/removal.md)
     properties:
       strip_rule: {enum: [paper, tip_to_tip], description: "strip width per row: 2 w_e = L/2 - 2 delta1 (paper) or that minus the slit width b (tip_to_tip)"}
@@ -324,6 +330,25 @@ properties:
       max_removed_per_side: {type: integer, minimum: 0, maximum: 50, description: "whole cells removed per side (at +-90 deg from the stiff cell) in a neck row; 0: no cells removed"}
       constant_w_e_mm: {type: number, exclusiveMinimum: 0, maximum: 100, description: "the one strip half-width w_e of the constant-w_e design (Fig. S16), mm"}
       n_phi: {type: integer, minimum: 3, maximum: 500, description: "cells around that set R (so P = Pbar / R and eps_phi_e) in the supercell's Eq. 8 estimate"}
+      strip_model: {enum: [eq8, supercell], description: "strip rows' strains in the squash and calabash designs: eq8 (Eq. 8 on the cell table, the paper's) or supercell (the S15b supercell FE table, tables/strip_strains.csv)"}
+      strip_table:
+        type: object
+        additionalProperties: false
+        required: [H_over_L, delta1_over_L]
+        description: grid of the strip table (rules strip_point, strip_table), one S15b supercell FE per point
+        properties:
+          H_over_L:
+            type: array
+            minItems: 2
+            uniqueItems: true
+            items: {$ref: "#/$defs/H_over_L"}
+            description: H/L values of the strip table, each in [0.5, 2.0]
+          delta1_over_L:
+            type: array
+            minItems: 2
+            uniqueItems: true
+            items: {$ref: "#/$defs/delta1_over_L"}
+            description: delta1/L values of the strip table, each in [0.02, 0.18]
       optimisers:
         type: object
         description: optional overrides of designs.optimisers for the removal designs (same keys)
@@ -384,3 +409,14 @@ properties:
         type: object
         description: per design, a mesh_factor replacing column.mesh_factor
         additionalProperties: {type: number, exclusiveMinimum: 0.0, maximum: 4.0}
+  fe_loop:
+    type: object
+    additionalProperties: false
+    required: [max_iterations, goal_max_mm, goal_rms_mm, min_improvement, relaxation]
+    description: the FE-true loop of the column-checked designs (rule fe_loop, docs/model.md section 8)
+    properties:
+      max_iterations: {type: integer, minimum: 0, maximum: 20, description: "column solves after the check's; 0 keeps the table design"}
+      goal_max_mm: {type: number, exclusiveMinimum: 0.0, description: "stop when the FE rows' largest distance to the target is at most this"}
+      goal_rms_mm: {type: number, exclusiveMinimum: 0.0, description: "... and their rms at most this"}
+      min_improvement: {type: number, minimum: 0.0, maximum: 1.0, description: "stop when the rms falls by less than this fraction"}
+      relaxation: {type: number, exclusiveMinimum: 0.0, maximum: 1.0, description: "fraction of each new correction taken (1: the plain fixed point)"}

@@ -213,12 +213,15 @@ def distances(frame: pd.DataFrame, res: ColumnResult, sup: pd.DataFrame) -> dict
     return out
 
 
-def summary_with_check(design_summary: dict, check: dict | None) -> dict:
-    """A design's ``summary.json``: its own summary, plus the column check's distances when it has one.
+def summary_with_check(design_summary: dict, check: dict | None, loop: dict | None = None) -> dict:
+    """A design's ``summary.json``: its own summary, plus the column check's distances when it has one,
+    plus the FE-true loop's (``fe_loop.json``) when it ran.
 
     ``column_check_max_mm`` / ``column_check_rms_mm``: max and rms over the rows of
-    ``|(r, z)_FE - (r, z)_superposition|``; ``column_check`` the rest of the
-    check's scalars (``None`` for a design that is not column-checked).
+    ``|(r, z)_FE - (r, z)_superposition|``; ``column_check`` the rest of the check's scalars (``None`` for
+    a design that is not column-checked).  ``fe_target_max_mm`` / ``fe_target_rms_mm``: the kept FE-true
+    iterate's FE rows (and top) against the target, ``fe_target_before`` the table design's, ``fe_loop``
+    every iteration, ``fe_loop_s`` its cost.
     """
     out = dict(design_summary)
     if check is None:
@@ -227,4 +230,9 @@ def summary_with_check(design_summary: dict, check: dict | None) -> dict:
     out["column_check_max_mm"] = check["column_check_max_mm"]
     out["column_check_rms_mm"] = check["column_check_rms_mm"]
     out["column_check"] = {k: v for k, v in check.items() if not isinstance(v, (list, dict))}
+    if loop is not None:
+        out["fe_target_max_mm"], out["fe_target_rms_mm"] = loop["fe_target_max_mm"], loop["fe_target_rms_mm"]
+        out["fe_target_before"] = loop["before"]
+        out["fe_loop"] = {k: loop[k] for k in ("kept_iteration", "iterations", "settings", "method", "history")}
+        out["fe_loop_s"] = loop["fe_loop_s"]
     return out

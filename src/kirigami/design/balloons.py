@@ -44,11 +44,11 @@ product of local rotations.)  For ``phi^i in {0, pi}`` every axis is
 ``+-e_2``, the rotations commute, and with ``beta^i = cos(phi^i) dtheta^i``
 this is exactly Eqs. 5-6: ``theta^i = beta^i/2 + sum_{k<i} beta^k``,
 ``x^i = sum h^j sin theta^j``, ``z^i = sum h^j cos theta^j``
-(:func:`kirigami.design.path_rows`; a test checks it).
+(:func:`kirigami.design.forward.path_rows`; a test checks it).
 
 The inflated shape is a tube along ``p^0 .. p^n``, the section at ``p^i`` the
 circle of radius ``R (1 + eps_phi(H/L, d))`` in the plane of ``e_1^i, e_2^i``
-(the radius the path designs use, :class:`kirigami.design.PathProblem`).
+(the radius the path designs use, :class:`kirigami.design.problems.PathProblem`).
 """
 
 from __future__ import annotations

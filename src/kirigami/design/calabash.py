@@ -21,7 +21,7 @@ from kirigami.design.strip_rows import (RemovalSettings, bulb_frame, eps_phi_e_r
                                         runs_record, strip_design, strip_hoop, strip_rects)
 from kirigami.design.summary import table_record
 from kirigami.geometry.sheet import Sheet
-from kirigami.inputs.tables import CellTable, file_digest
+from kirigami.inputs.tables import CellTable, StripTable, file_digest
 from kirigami.inputs.targets import Target
 from kirigami.models.strip import KPA
 
@@ -46,15 +46,16 @@ class CalabashDesigns:
         return bulb_frame(self.first.prediction, "body")
 
 
-def design_calabash(cfg: dict, target: Target, cells: CellTable) -> CalabashDesigns:
-    """Eq. 1 without removal, then with strips in the rows the kirigami cannot reach alone."""
+def design_calabash(cfg: dict, target: Target, cells: CellTable, strip_table: StripTable | None = None) -> CalabashDesigns:
+    """Eq. 1 without removal, then with strips in the rows the kirigami cannot reach alone (their strains Eq. 8's,
+    or with ``strip_table``, ``removal.strip_model: supercell``, the supercell FE's)."""
     spec = cfg["removal"]["calabash"]
     n_rows, n_phi = spec["rows"], spec["n_phi"]
     geometry, removal = Geometry.from_config(cfg["geometry"]), RemovalSettings.from_config(cfg["removal"])
     R = n_phi * geometry.L_mm / (2 * np.pi)
     settings = OptimiserSettings.from_config(cfg.get("designs", {}).get("optimisers", {}), removal.optimisers)
     first, improved, history = strip_design("calabash", target, cells, n_rows, n_phi, geometry, removal,
-                                            strip_hoop(cfg, R), settings)
+                                            strip_hoop(cfg, R), settings, strip_table=strip_table)
     return CalabashDesigns(target, first, improved, history, R, n_phi)
 
 
@@ -89,8 +90,8 @@ def _design_record(d: Design) -> dict:
 
 
 def calabash_summary(d: CalabashDesigns, cfg: dict, paths: dict[str, str], cut: dict) -> dict:
-    """The calabash's design_summary.json; ``paths``: the files read (``target``, ``cell_table``), ``cut``:
-    :func:`cut_record`."""
+    """The calabash's design_summary.json; ``paths``: the files read (``target``, ``cell_table``, and
+    ``strip_table`` with ``removal.strip_model: supercell``), ``cut``: :func:`cut_record`."""
     target_path = paths["target"]
     p = d.improved.prediction
     R, target = d.R, d.target
@@ -98,12 +99,13 @@ def calabash_summary(d: CalabashDesigns, cfg: dict, paths: dict[str, str], cut: 
             "n_phi": d.n_phi, "R_mm": R, "P_kPa": cfg["load"]["Pbar_N_per_mm"] / R / KPA,
             "target": {"path": str(target_path), "sha256": file_digest(target_path), "height_mm": target.height,
                        "r_max_over_R": float(target.points[:, 0].max() / R)},
-            "strip_rule": cfg["removal"]["strip_rule"],
+            "strip_rule": cfg["removal"]["strip_rule"], "strip_model": cfg["removal"].get("strip_model", "eq8"),
             "reach_eps_phi": reach_eps(d.improved.problem.cells, cfg["removal"]["reach_fraction"]),
             "strip_rows": np.flatnonzero(p["strip"]).tolist(), "strip_flag_rounds": d.history,
             "eps_phi_e_range": eps_phi_e_range(p),
             "first": _design_record(d.first), "improved": _design_record(d.improved),
-            "cut_pattern": cut, "tables": {"cell": table_record(paths["cell_table"])}}
+            "cut_pattern": cut, "tables": {k: table_record(paths[f"{k}_table"]) for k in ("cell", "strip")
+                                           if f"{k}_table" in paths}}
 
 
 def figure_record(d: CalabashDesigns) -> dict:

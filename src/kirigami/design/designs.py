@@ -2,8 +2,9 @@
 
 :func:`build_design` sets up :class:`~kirigami.design.problems.AxisymmetricProblem` (Eq. 1) or
 :class:`~kirigami.design.problems.PathProblem` (Eq. 4) for a :class:`~kirigami.design.settings.DesignSpec`
-and runs the optimisers of its settings; :class:`Design` gives the kept rows (Tables S1-S4) and the flat
-sheet to cut.  Nothing is written here (:mod:`kirigami.pipeline.design` writes).
+and runs the optimisers of its settings; an axisymmetric design is then regularised
+(:func:`kirigami.design.smoothness.regularise`: the smoothest rows within ``smoothness_tolerance_mm`` of the
+best optimum).  :class:`Design` gives the kept rows (Tables S1-S4) and the flat sheet to cut.  Nothing is written here (:mod:`kirigami.pipeline.design` writes).
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ import pandas as pd
 from kirigami.design.optimisers import Run, best_run, optimise
 from kirigami.design.problems import AxisymmetricProblem, DesignError, PathProblem, Problem
 from kirigami.design.settings import DesignSpec
+from kirigami.design.smoothness import regularise
 from kirigami.inputs.sections import Geometry
 from kirigami.geometry.sheet import Sheet
 from kirigami.inputs.tables import CellTable, RingTable
@@ -27,11 +29,15 @@ log = logging.getLogger("kirigami")
 
 @dataclass
 class Design:
-    """The optimised design of ``name``: the problem, every optimiser's run, the kept one."""
+    """The optimised design of ``name``: the problem, every optimiser's run, the best one, and the kept point
+    ``kept_u`` (the best run's regularised by the smoothness term; the best run's own when ``None``) with
+    the record of its regularisation ``smoothness``."""
 
     name: str
     problem: Problem
     runs: dict[str, Run]
+    kept_u: np.ndarray | None = None
+    smoothness: dict | None = None
     best: str = field(init=False)
 
     def __post_init__(self) -> None:
@@ -43,7 +49,13 @@ class Design:
 
     @property
     def u(self) -> np.ndarray:
-        return self.runs[self.best].u
+        """The kept design's variables: the regularised point if any, else the best run's."""
+        return self.runs[self.best].u if self.kept_u is None else self.kept_u
+
+    @property
+    def objective(self) -> float:
+        """The plain objective (Eq. 1 or 4, mm) of the kept design."""
+        return float(self.problem.objective(self.u))
 
     @property
     def prediction(self) -> dict[str, np.ndarray]:
@@ -110,11 +122,15 @@ def design_problem(spec: DesignSpec, target: Target, cells: CellTable | None, ri
 
 
 def build_design(spec: DesignSpec, target: Target, cells: CellTable | None, ring: RingTable | None) -> Design:
-    """Set up the problem of ``spec`` and run its optimisers on it; refuse a design on unconverged data."""
+    """Set up the problem of ``spec``, run its optimisers on it and regularise the best run (axisymmetric
+    designs, :func:`~kirigami.design.smoothness.regularise`); refuse a design on unconverged data."""
     problem = design_problem(spec, target, cells, ring)
     log.info("design %s: %s target %s, %d rows x %d cells, R = %.4g mm", spec.name, spec.kind, target.source,
              spec.n_rows, spec.n_phi, problem.R)
-    design = Design(spec.name, problem, optimise(problem, spec.optimisers))
+    runs = optimise(problem, spec.optimisers)
+    best = best_run(runs)
+    kept_u, record = regularise(problem, best.u, spec.optimisers, best.objective)
+    design = Design(spec.name, problem, runs, kept_u, record)
     bad = problem.terms(design.u)["invalid_rows"]
     if bad:
         raise DesignError(f"design {spec.name}: even the best optimiser ({design.best}) leaves {bad} row(s) where "

@@ -9,7 +9,10 @@ r"""The optimisers of the inverse design, all on the same objective of normalise
 
 The kept design is the one of lowest objective (:func:`best_run`).  The
 settings are one :class:`OptimiserSettings`, built once from the config's
-``designs.optimisers`` section (and a study's overrides).
+``designs.optimisers`` section (and a study's overrides).  :func:`refine` is
+the L-BFGS-B of the above from one given start (no multistart), for a polish
+of a known optimum (the smoothness term of :mod:`kirigami.design.smoothness`,
+the FE-true loop).
 """
 
 from __future__ import annotations
@@ -41,6 +44,11 @@ class OptimiserSettings:
     de_maxiter: int = 300
     de_popsize: int = 10
     log_every: int = 500
+    #: weights ``w`` (mm per unit^2 of ``(H/L, delta1/L)`` change) of the smoothness term tried, largest first;
+    #: empty: no smoothness term (:mod:`kirigami.design.smoothness`)
+    smoothness_weights: tuple[float, ...] = (10.0, 3.0, 1.0, 0.3, 0.1, 0.03)
+    #: how far (mm) the regularised design's plain objective may exceed the unregularised optimum's
+    smoothness_tolerance_mm: float = 0.1
 
     @classmethod
     def from_config(cls, section: dict | None = None, *overrides: dict | None) -> OptimiserSettings:
@@ -57,12 +65,15 @@ class OptimiserSettings:
             raise DesignError(f"unknown optimiser setting(s) {', '.join(unknown)}; known: {', '.join(sorted(names))}")
         if "methods" in merged:
             merged["methods"] = tuple(merged["methods"])
+        if "smoothness_weights" in merged:
+            merged["smoothness_weights"] = tuple(float(w) for w in merged["smoothness_weights"])
         return cls(**merged)
 
     def as_dict(self) -> dict:
         """The settings as plain data (``methods`` a list), as a summary records them."""
         out = asdict(self)
         out["methods"] = list(self.methods)
+        out["smoothness_weights"] = list(self.smoothness_weights)
         return out
 
 
@@ -185,6 +196,22 @@ def run_differential_evolution(problem: Problem, settings: OptimiserSettings) ->
     u, f, msg = _lbfgsb(c, np.clip(res.x, 0, 1), settings.lbfgsb_maxiter, POLISH_SMOOTHING)
     return Run("differential-evolution", u, f, c.evaluations, c.iterations, time.perf_counter() - t0,
                f"{res.message}; polish: {msg}")
+
+
+def refine(problem: Problem, u0: np.ndarray, settings: OptimiserSettings | dict | None = None,
+           name: str = "lbfgsb-refine", smoothing: tuple[float, ...] = SMOOTHING) -> Run:
+    """L-BFGS-B from ``u0`` alone through the smoothing continuation (``smoothing``, mm; the last stage the
+    objective itself): the best point on ``problem.objective`` of any stage, as a :class:`Run` named ``name``.
+
+    No multistart: a polish of a known optimum, or of the last iterate of a loop.  BLAS on one thread, as in
+    :func:`optimise`.
+    """
+    s = settings if isinstance(settings, OptimiserSettings) else OptimiserSettings.from_config(settings)
+    c = _Counter(problem, name, s.log_every)
+    t0 = time.perf_counter()
+    with threadpool_limits(limits=1, user_api="blas"):
+        u, f, msg = _lbfgsb(c, np.clip(np.asarray(u0, dtype=float), 0.0, 1.0), s.lbfgsb_maxiter, smoothing)
+    return Run(name, u, f, c.evaluations, c.iterations, time.perf_counter() - t0, msg)
 
 
 RUNNERS = {"nelder-mead": run_nelder_mead, "lbfgsb-multistart": run_lbfgsb_multistart,

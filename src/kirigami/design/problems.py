@@ -24,7 +24,7 @@ one stiff cell at angle ``phi^i`` (0 or pi) and ``n_phi - 1`` cells of hinge
 ``delta1^i``; the ring bends by ``dtheta(delta1^i)`` towards its stiff cell.
 The design variable is the signed turning ``beta^i = cos(phi^i) dtheta^i`` in
 ``[-dtheta_max, dtheta_max]``; ``delta1^i`` follows by inverting the monotone
-ring curve (:meth:`kirigami.tables.RingTable.row`) and ``phi^i = 0`` for
+ring curve (:meth:`kirigami.inputs.tables.RingTable.row`) and ``phi^i = 0`` for
 ``beta^i >= 0`` (bending towards ``+x``), ``pi`` otherwise.  With
 ``h^i = H (1 + eps_z^i)`` (ring table),
 
@@ -52,6 +52,9 @@ mm, so every optimiser stays out.
 
 from __future__ import annotations
 
+import copy
+from dataclasses import dataclass
+
 import numpy as np
 
 from kirigami.design.forward import axisymmetric_rows, path_rows, polyline_distance, simplified
@@ -65,6 +68,15 @@ PENALTY = 1.0e6
 
 class DesignError(ValueError):
     """An impossible design request (rows, cells, kind, tables); the message says which."""
+
+
+@dataclass(frozen=True)
+class RowCorrection:
+    """Per-row additive strain corrections ``c^i`` of an axisymmetric design: its rows inflate to
+    ``eps^i = eps_table(H^i/L, delta1^i/L) + c^i`` (the FE-true loop: ``c`` from the column FE)."""
+
+    eps_z: np.ndarray
+    eps_phi: np.ndarray
 
 
 def shape_objective(size_error, d2, n_bad, smoothing: float = 0.0) -> np.ndarray | float:
@@ -132,6 +144,7 @@ class AxisymmetricProblem(Problem):
         self.n_var = 2 * n
         self.polyline = simplified(target.points)
         self.target_size = target.height
+        self.correction: RowCorrection | None = None
 
     def decode(self, u):
         """``(H/L, delta1/L)`` per row of the normalised ``u``."""
@@ -142,12 +155,31 @@ class AxisymmetricProblem(Problem):
         v = np.concatenate([np.asarray(H_over_L, float), np.asarray(delta1_over_L, float)], axis=-1)
         return (v - self.lo) / (self.hi - self.lo)
 
-    def predict(self, u) -> dict[str, np.ndarray]:
+    def table_rows(self, u) -> dict[str, np.ndarray]:
+        """Each row's ``(H/L, delta1/L)`` and its strains from the table, before any correction."""
         Hl, d = self.decode(u)
         eps_z, eps_phi = self.cells.strains(Hl, d)
-        r, z, z_top = axisymmetric_rows(Hl * self.L, eps_z, eps_phi, self.R)
-        return {"H_over_L": Hl, "delta1_over_L": d, "H_mm": Hl * self.L, "eps_z": eps_z, "eps_phi": eps_phi,
-                "h_mm": Hl * self.L * (1 + eps_z), "r_mm": r, "z_mm": z, "z_top_mm": z_top}
+        return {"H_over_L": Hl, "delta1_over_L": d, "H_mm": Hl * self.L, "eps_z": eps_z, "eps_phi": eps_phi}
+
+    def predict(self, u) -> dict[str, np.ndarray]:
+        """Eqs. 2-3 on the rows' strains: the table's (:meth:`table_rows`) plus the per-row ``correction``
+        (``eps^i + c^i``, the column FE's coupling of the FE-true loop; none by default)."""
+        p = self.table_rows(u)
+        if self.correction is not None:
+            p["eps_z_table"], p["eps_phi_table"] = p["eps_z"], p["eps_phi"]
+            p["eps_z"] = p["eps_z"] + self.correction.eps_z
+            p["eps_phi"] = p["eps_phi"] + self.correction.eps_phi
+        r, z, z_top = axisymmetric_rows(p["H_mm"], p["eps_z"], p["eps_phi"], self.R)
+        p.update({"h_mm": p["H_mm"] * (1 + p["eps_z"]), "r_mm": r, "z_mm": z, "z_top_mm": z_top})
+        return p
+
+    def with_correction(self, correction: "RowCorrection | None") -> "AxisymmetricProblem":
+        """The same problem with the rows' strains corrected by ``correction`` (a shallow copy)."""
+        if correction is not None and correction.eps_z.shape != (self.n_rows,):
+            raise DesignError(f"a correction of {correction.eps_z.shape} rows for a design of {self.n_rows} rows")
+        out = copy.copy(self)
+        out.correction = correction
+        return out
 
     def row_points(self, u):
         p = self.predict(u)

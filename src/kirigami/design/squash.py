@@ -26,7 +26,7 @@ from kirigami.design.strip_rows import (RemovalSettings, bulb_frame, checked_des
                                         reach_eps, runs_record, strip_design, strip_hoop, strip_rects)
 from kirigami.design.summary import table_record
 from kirigami.geometry.sheet import Sheet
-from kirigami.inputs.tables import CellTable, RingTable, file_digest
+from kirigami.inputs.tables import CellTable, RingTable, StripTable, file_digest
 from kirigami.inputs.targets import SquashTarget
 from kirigami.models.strip import KPA
 
@@ -67,8 +67,13 @@ def _joint(bulb: Design, neck: Design, settings: OptimiserSettings) -> tuple[Des
     return joint, bulb.problem.predict(ua), neck.problem.predict(up)
 
 
-def design_squash(cfg: dict, target: SquashTarget, cells: CellTable, ring: RingTable) -> SquashDesigns:
-    """The squash's designs: two steps (the paper: bulb by Eq. 1, neck by Eq. 4), joint, constant ``w_e``."""
+def design_squash(cfg: dict, target: SquashTarget, cells: CellTable, ring: RingTable,
+                  strip_table: StripTable | None = None) -> SquashDesigns:
+    """The squash's designs: two steps (the paper: bulb by Eq. 1, neck by Eq. 4), joint, constant ``w_e``.
+
+    With ``strip_table`` (``removal.strip_model: supercell``) the bulb's strip rows take the supercell FE's
+    strains instead of Eq. 8; the constant-``w_e`` bulb (Fig. S16) keeps Eq. 8 (the table is the per-row rule's).
+    """
     spec = cfg["removal"]["squash"]
     nb, nn, n_phi = spec["bulb_rows"], spec["neck_rows"], spec["n_phi"]
     geometry, removal = Geometry.from_config(cfg["geometry"]), RemovalSettings.from_config(cfg["removal"])
@@ -82,7 +87,7 @@ def design_squash(cfg: dict, target: SquashTarget, cells: CellTable, ring: RingT
                     "paper's approximation; not FE-checked here)", n_phi, cfg["ring"]["n_cells"])
     neck = checked_design("squash-neck", PathProblem(target.neck, ring, nn, n_phi, L, cells), settings)
     first_b, bulb, history = strip_design("squash-bulb", target.bulb, cells, nb, n_phi, geometry, removal, hoop,
-                                          settings)
+                                          settings, strip_table=strip_table)
     joint, jb, jn = _joint(bulb, neck, settings)
     _, bulb_c, _ = strip_design("squash-bulb-constant-w_e", target.bulb, cells, nb, n_phi, geometry, removal, hoop,
                                 settings, first=first_b, w_e_const=removal.constant_w_e_mm)
@@ -198,7 +203,8 @@ def squash_summary(d: SquashDesigns, cfg: dict, paths: dict[str, str], improved:
                    "neck_length_mm": target.neck.length, "bulb_r_max_over_R": float(target.bulb.points[:, 0].max() / R),
                    "neck_tip_r_over_R": float(target.neck_radius[-1] / R), "neck_max_turn_per_row_rad": turn},
         "dtheta_max_rad": d.ring.dtheta_max, "ring_n_cells": cfg["ring"]["n_cells"],
-        "strip_rule": cfg["removal"]["strip_rule"], "reach_eps_phi": reach_eps(bulb.problem.cells,
+        "strip_rule": cfg["removal"]["strip_rule"], "strip_model": cfg["removal"].get("strip_model", "eq8"),
+        "reach_eps_phi": reach_eps(bulb.problem.cells,
                                                                                cfg["removal"]["reach_fraction"]),
         "strip_rows": np.flatnonzero(bulb.prediction["strip"]).tolist(), "strip_flag_rounds": d.history,
         "eps_phi_e_range": eps_phi_e_range(bulb.prediction),
@@ -215,7 +221,7 @@ def squash_summary(d: SquashDesigns, cfg: dict, paths: dict[str, str], improved:
                   "terms": joint_prob.terms(joint.u), "two_step_terms": joint_prob.terms(two_step_u)},
         "cut_pattern": {"slits": n_slits, "removed_regions": len(improved.removed), "width_mm": improved.sheet.width,
                         "height_mm": improved.sheet.height},
-        "tables": {"cell": table_record(paths["cell_table"]), "ring": table_record(paths["ring_table"])}}
+        "tables": {k: table_record(paths[f"{k}_table"]) for k in ("cell", "ring", "strip") if f"{k}_table" in paths}}
 
 
 def figure_record(d: SquashDesigns, constant_w_e_mm: float) -> dict:

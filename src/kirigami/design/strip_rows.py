@@ -17,7 +17,11 @@ hinges; per cell on average ``w_e`` is removed, so the row's hoop strain is
 
 ``eps_phi``, ``eps_z`` the cell table's for the row's ``(H/L, delta1/L)``,
 ``eps_phi_e`` Eq. 7 at ``P = Pbar/R``, ``r = R``, ``lam_z = 1 + eps_z``
-(tabulated in ``eps_z``, :func:`strip_hoop`).  ``paper`` is the paper's rule:
+(tabulated in ``eps_z``, :func:`strip_hoop`).  With a strip table
+(``removal.strip_model: supercell``, :class:`kirigami.inputs.tables.StripTable`)
+a strip row's ``(eps_z, eps_phi)`` are instead the S15b supercell FE's at its
+``(H/L, delta1/L)``, bilinear in the grid, and its height ``H (1 + eps_z)``
+follows the supercell's ``eps_z``.  ``paper`` is the paper's rule:
 the strip reaches from one hinge column to the next as if the slits had no
 width, so with slits of width ``b`` its edges trim ``b/2`` off the four
 ``delta1`` ligaments beside it; ``tip_to_tip`` stops at the slit tips.  A strip
@@ -37,9 +41,10 @@ from numpy.typing import ArrayLike
 from kirigami.design.designs import Design
 from kirigami.design.optimisers import OptimiserSettings, optimise
 from kirigami.design.problems import AxisymmetricProblem, DesignError, Problem
+from kirigami.design.smoothness import regularise
 from kirigami.inputs.sections import Geometry
 from kirigami.geometry.strips import TOL, RemovalError, strip_cells, strip_rect, strip_width
-from kirigami.inputs.tables import CellTable
+from kirigami.inputs.tables import CellTable, StripTable
 from kirigami.inputs.targets import Target
 from kirigami.models.strip import hoop_stretch
 
@@ -92,11 +97,14 @@ class StripAxisymmetricProblem(AxisymmetricProblem):
 
     ``w_e`` is the per-row rule (:func:`strip_width`) or, with ``w_e_const``, one width for every strip row
     (the paper's Fig. S16); a row whose ``delta1`` leaves no room for that strip is invalid (penalised).
+    With ``strip_table`` (per-row rule only), the strip rows' ``(eps_z, eps_phi)`` are the supercell FE's
+    (:class:`StripTable`) instead of the cell table's + Eq. 8, and their bounds are the table's grid.
     """
 
     def __init__(self, target: Target, cells: CellTable, n_rows: int, n_phi: int, L: float, strips: ArrayLike, hoop: StripHoop,
-                 b: float, rule: str = "paper", w_e_const: float | None = None):
+                 b: float, rule: str = "paper", w_e_const: float | None = None, *, strip_table: StripTable | None = None):
         super().__init__(target, cells, n_rows, n_phi, L)
+        self.strip_table = strip_table
         self.strips = np.asarray(strips, dtype=bool)
         if self.strips.shape != (self.n_rows,):
             raise DesignError(f"strips must flag each of the {n_rows} rows, got shape {self.strips.shape}")
@@ -113,9 +121,31 @@ class StripAxisymmetricProblem(AxisymmetricProblem):
             k = self.n_rows + np.flatnonzero(self.strips)
             self.hi = self.hi.copy()
             self.hi[k] = np.minimum(self.hi[k], d_max)
+        if strip_table is not None:
+            self._bound_to_strip_table(strip_table, rule, b)
 
-    def predict(self, u: ArrayLike) -> dict[str, np.ndarray]:
-        p = super().predict(u)
+    def _bound_to_strip_table(self, table: StripTable, rule: str, b: float) -> None:
+        """Strip rows within the strip table's grid; the table's widths must be this rule's ``2 w_e``."""
+        if self.w_e_const is not None:
+            raise RemovalError("removal.strip_model = supercell: the strip table holds the per-row rule's strips, "
+                               "not a constant w_e (the constant-w_e design keeps Eq. 8)")
+        c = table.cells
+        two_w_e = strip_width(c.delta1_over_L * self.L, self.L, b, rule)
+        if not np.allclose(table.strip_width_mm, two_w_e[None, :], rtol=0, atol=1e-6):
+            raise RemovalError(f"strip table {table.source}: its strip widths are not removal.strip_rule = {rule}'s "
+                               "2 w_e (rebuild it with the same rule)")
+        (h0, h1), (d0, d1) = table.bounds
+        i = np.flatnonzero(self.strips)
+        self.lo, self.hi = self.lo.copy(), self.hi.copy()
+        for k, (a, z) in ((i, (h0, h1)), (self.n_rows + i, (d0, d1))):
+            self.lo[k], self.hi[k] = np.maximum(self.lo[k], a), np.minimum(self.hi[k], z)
+        if np.any(self.lo >= self.hi):
+            raise RemovalError(f"strip table {table.source}: its grid H/L {h0:g}-{h1:g}, delta1/L {d0:g}-{d1:g} "
+                               "does not overlap the cell table's (removal.strip_table)")
+
+    def table_rows(self, u: ArrayLike) -> dict[str, np.ndarray]:
+        """The table's rows with Eq. 8 in the strip rows: ``eps_tot = ((L - w_e) eps_phi + w_e eps_phi_e) / L``."""
+        p = super().table_rows(u)
         L = self.L
         d1 = p["delta1_over_L"] * L
         if self.w_e_const is None:
@@ -129,9 +159,12 @@ class StripAxisymmetricProblem(AxisymmetricProblem):
         eps_k = p["eps_phi"]
         eps_tot = np.where(self.strips, ((L - w_e) * eps_k + w_e * eps_e) / L, eps_k)
         eps_tot = np.where(self.strips & ~fits, np.nan, eps_tot)
+        if self.strip_table is not None:
+            ez_s, ep_s = self.strip_table.strains(p["H_over_L"], p["delta1_over_L"])
+            p["eps_z_kirigami"], p["eps_z"] = p["eps_z"], np.where(self.strips, ez_s, p["eps_z"])
+            eps_tot = np.where(self.strips, ep_s, eps_tot)
         p.update({"eps_phi_kirigami": eps_k, "eps_phi": eps_tot, "w_e_mm": w_e,
-                  "strip": np.broadcast_to(self.strips, eps_k.shape), "eps_phi_e": np.where(self.strips, eps_e, np.nan),
-                  "r_mm": self.R * (1 + eps_tot)})
+                  "strip": np.broadcast_to(self.strips, eps_k.shape), "eps_phi_e": np.where(self.strips, eps_e, np.nan)})
         return p
 
 
@@ -147,8 +180,11 @@ def rows_needing_strips(target: Target, z_rows: ArrayLike, R: float, eps_reach: 
 
 
 def checked_design(name: str, problem: Problem, settings: OptimiserSettings) -> Design:
-    """The optimised design of ``problem``; refused if even the best optimiser leaves an invalid row."""
+    """The optimised design of ``problem``, its best run smoothed (:func:`kirigami.design.smoothness.regularise`);
+    refused if even the best optimiser leaves an invalid row."""
     d = Design(name, problem, optimise(problem, settings))
+    best = d.runs[d.best]
+    d.kept_u, d.smoothness = regularise(problem, best.u, settings, best.objective)
     bad = problem.terms(d.u)["invalid_rows"]
     if bad:
         raise DesignError(f"design {name}: even the best optimiser ({d.best}) leaves {bad} invalid row(s)")
@@ -157,8 +193,10 @@ def checked_design(name: str, problem: Problem, settings: OptimiserSettings) -> 
 
 def strip_design(name: str, target: Target, cells: CellTable, n_rows: int, n_phi: int, geometry: Geometry,
                  removal: RemovalSettings, hoop: StripHoop, settings: OptimiserSettings, first: Design | None = None,
-                 w_e_const: float | None = None, max_rounds: int = 4) -> tuple[Design, Design, list]:
-    """Eq. 1 without removal (``first``), then with strips where the radius requires it.
+                 w_e_const: float | None = None, max_rounds: int = 4,
+                 strip_table: StripTable | None = None) -> tuple[Design, Design, list]:
+    """Eq. 1 without removal (``first``), then with strips where the radius requires it (their strains Eq. 8's,
+    or with ``strip_table`` the supercell FE's).
 
     The strip rows are those whose target radius at their height exceeds the kirigami's reach
     (:func:`rows_needing_strips`); heights move with the design, so flag, design, re-flag until the flags
@@ -173,7 +211,8 @@ def strip_design(name: str, target: Target, cells: CellTable, n_rows: int, n_phi
     history = [flags.tolist()]
     improved = None
     for k in range(max_rounds):
-        prob = StripAxisymmetricProblem(target, cells, n_rows, n_phi, L, flags, hoop, b, rule, w_e_const)
+        prob = StripAxisymmetricProblem(target, cells, n_rows, n_phi, L, flags, hoop, b, rule, w_e_const,
+                                        strip_table=strip_table)
         improved = checked_design(name, prob, settings)
         new = rows_needing_strips(target, improved.prediction["z_mm"], R, eps_r)
         log.info("design %s, round %d: strips in rows %s -> re-flagged %s", name, k + 1,
@@ -220,7 +259,8 @@ def bulb_frame(pred: dict, name: str = "bulb", n_phi: int | None = None) -> pd.D
 
 def runs_record(d: Design) -> dict:
     """The optimisers' runs of a design: the kept one, every objective, evaluations and wall times."""
-    return {"best": d.best, "objective_mm": d.runs[d.best].objective,
+    return {"best": d.best, "objective_mm": d.runs[d.best].objective, "kept_objective_mm": d.objective,
+            "smoothness": d.smoothness,
             "objectives": {k: r.objective for k, r in d.runs.items()},
             "evaluations": {k: r.evaluations for k, r in d.runs.items()},
             "wall_time_s": {k: r.wall_time_s for k, r in d.runs.items()}}

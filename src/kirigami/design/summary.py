@@ -38,12 +38,14 @@ def summary(design: Design, spec: DesignSpec, target: Target, tables: dict[str, 
         "iterations": {k: r.iterations for k, r in design.runs.items()},
         "wall_time_s": {k: r.wall_time_s for k, r in design.runs.items()},
         "messages": {k: r.message for k, r in design.runs.items()},
-        "best": design.best, "objective": design.runs[design.best].objective,
+        "best": design.best, "objective": design.objective,
         "objective_terms": prob.terms(design.u),
         "optimiser_settings": spec.optimisers.as_dict(),
         "tables": {k: table_record(p, t) for k, (p, t) in tables.items()},
         "variables": "u in [0, 1]^n scaled to the bounds",
     }
+    if design.smoothness is not None:
+        out["smoothness"] = design.smoothness
     if design.kind == "axisymmetric":
         out["shape_mismatch_mm"] = prob.shape_mismatch(design.u)
         (h0, h1), (d0, d1) = prob.cells.bounds

@@ -127,7 +127,7 @@ class DirectSolver:
         self.timing = {"analyse_s": 0.0, "factor_s": 0.0, "triangular_s": 0.0, "factorisations": 0}
 
     def __call__(self, K, b: np.ndarray) -> np.ndarray:
-        """``K``: a :class:`kirigami.fem.SymmetricMatrix` (upper triangle) or a full scipy matrix."""
+        """``K``: a :class:`kirigami.fem.assembly.SymmetricMatrix` (upper triangle) or a full scipy matrix."""
         self.timing["factorisations"] += 1
         if self.method == "superlu":
             full = K.full() if hasattr(K, "upper") else K

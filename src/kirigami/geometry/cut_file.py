@@ -1,8 +1,8 @@
 """The laser-cut file of a design: the flat kirigami sheet as SVG at true scale.
 
-The sheet is the same :class:`kirigami.geometry.Sheet` the FE models mesh,
+The sheet is the same :class:`kirigami.geometry.sheet.Sheet` the FE models mesh,
 unrolled: ``x`` around (``n_phi`` cells, width ``n_phi L``), ``y`` along the
-axis (row 0 at the bottom).  Its slits are :func:`kirigami.geometry.sheet_slits`
+axis (row 0 at the bottom).  Its slits are :func:`kirigami.geometry.sheet.sheet_slits`
 with ``periodic_y=False`` (the bottom and top edges cut through the slits on
 them, as in the column model) clipped to the sheet: a slit on the seam
 ``x = 0`` appears as its two halves, one at each side edge, which meet when

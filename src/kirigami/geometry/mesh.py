@@ -1,7 +1,7 @@
 """Triangle mesh of a kirigami sheet: gmsh (OCC kernel) to a scikit-fem ``MeshTri1``.
 
 The mesh covers the whole rectangle ``[0, W] x [0, H]`` of a
-:class:`~kirigami.geometry.Sheet`.  The slits (slots of width ``b`` with
+:class:`~kirigami.geometry.sheet.Sheet`.  The slits (slots of width ``b`` with
 semicircular tips, periodic images included, clipped to the rectangle) and the
 ``removed`` rectangles form the subdomain ``"void"`` (elastomer only); the rest
 is ``"plastic"``.  Nodes on ``x = 0`` and ``x = W`` match after a shift by

@@ -76,7 +76,7 @@ def _check_designs(cfg: dict) -> None:
                 want = "an 'r,z' profile" if kind == "axisymmetric" else "an 'x,z' path"
                 raise ConfigError(f"config field 'designs.{name}.target': {e}; allowed: {want} CSV "
                                   "(kirigami.inputs.targets)") from None
-    for name, spec in (cfg.get("removal") or {}).items():  # the removal designs' own targets (read by removal.py)
+    for name, spec in (cfg.get("removal") or {}).items():  # the removal designs' own targets (read by pipeline/removal.py)
         if isinstance(spec, dict) and isinstance(spec.get("target"), str) and not resolve_path(spec["target"]).is_file():
             raise ConfigError(f"config field 'removal.{name}.target' = {spec['target']!r}: no such file; "
                               "allowed: an existing CSV target")

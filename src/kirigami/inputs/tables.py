@@ -11,6 +11,10 @@
   ``beta``; the row's ``d`` follows from inverting the monotone curve
   ``|dtheta|(d)``, piecewise linear between table points, and its ``eps_z`` is
   linear in ``d`` on the same segment.
+* Strip table (the S15b supercell, :func:`kirigami.models.supercell.strip_record`),
+  ``tables/strip_strains.csv``: one line per grid point ``(H/L, delta1/L)``
+  with ``strip_width_mm`` (``2 w_e``), the strip row's ``eps_z``, ``eps_phi``
+  and ``converged``; bilinear as the cell table (:class:`StripTable`).
 
 Points that did not converge are **excluded, and said so**: they are logged
 when the table is read, and every query that would interpolate with a
@@ -35,6 +39,7 @@ log = logging.getLogger("kirigami")
 
 CELL_COLUMNS = ("H_over_L", "delta1_over_L", "eps_z", "eps_phi", "converged")
 RING_COLUMNS = ("delta1_over_L", "eps_z", "dtheta_rad", "converged")
+STRIP_COLUMNS = ("H_over_L", "delta1_over_L", "strip_width_mm", "eps_z", "eps_phi", "converged")
 #: |dtheta| below this (rad) of the wrong sign is FE noise around a straight ring
 DTHETA_NOISE = 1e-6
 
@@ -143,36 +148,82 @@ class CellTable:
         return ez, ep
 
 
-def load_cell_table(path: str | Path) -> CellTable:
-    """Read ``cell_strains.csv``; refuse a grid that is not full and rectangular."""
-    df = _read(path, CELL_COLUMNS, ("H_over_L", "delta1_over_L"), "cell table")
+def _grid(df: pd.DataFrame, path: str | Path, what: str) -> tuple[np.ndarray, np.ndarray, pd.DataFrame]:
+    """``(H/L values, delta1/L values, the lines sorted by both)`` of a full rectangular grid; else refused."""
     Hs = np.unique(df["H_over_L"].to_numpy())
     ds = np.unique(df["delta1_over_L"].to_numpy())
     if Hs.size < 2 or ds.size < 2:
-        raise TableError(f"cell table {path}: needs at least two H/L and two delta1/L values to interpolate "
+        raise TableError(f"{what} {path}: needs at least two H/L and two delta1/L values to interpolate "
                          f"(has {Hs.size} and {ds.size})")
     key = df[["H_over_L", "delta1_over_L"]].round(12)
     if key.duplicated().any():
         k = int(np.flatnonzero(key.duplicated().to_numpy())[0])
-        raise TableError(f"cell table {path}, data line {k + 1}: grid point "
+        raise TableError(f"{what} {path}, data line {k + 1}: grid point "
                          f"({df['H_over_L'].iloc[k]:g}, {df['delta1_over_L'].iloc[k]:g}) appears twice")
     if len(df) != Hs.size * ds.size:
         have = set(map(tuple, key.to_numpy()))
         miss = [(h, d) for h in Hs for d in ds if (round(h, 12), round(d, 12)) not in have]
-        raise TableError(f"cell table {path}: the grid {Hs.size} x {ds.size} is not full; missing "
+        raise TableError(f"{what} {path}: the grid {Hs.size} x {ds.size} is not full; missing "
                          + ", ".join(f"(H/L {h:g}, delta1/L {d:g})" for h, d in miss[:6]))
     df = df.sort_values(["H_over_L", "delta1_over_L"])
+    if not df["converged"].any():
+        raise TableError(f"{what} {path}: no grid point converged; there is nothing to interpolate")
+    return Hs, ds, df
+
+
+def _grid_table(df: pd.DataFrame, path: str | Path, what: str) -> CellTable:
+    """The strains of a grid file as a :class:`CellTable` (failed points logged and excluded)."""
+    Hs, ds, df = _grid(df, path, what)
     shape = (Hs.size, ds.size)
     conv = df["converged"].to_numpy().reshape(shape)
-    if not conv.any():
-        raise TableError(f"cell table {path}: no grid point converged; there is nothing to interpolate")
     table = CellTable(Hs, ds, df["eps_z"].to_numpy().reshape(shape), df["eps_phi"].to_numpy().reshape(shape),
                       conv, str(path))
     if not conv.all():
-        log.warning("cell table %s: %d grid point(s) did not converge and are excluded (no interpolation "
-                    "in the grid rectangles around them): %s", path, (~conv).sum(),
+        log.warning("%s %s: %d grid point(s) did not converge and are excluded (no interpolation "
+                    "in the grid rectangles around them): %s", what, path, (~conv).sum(),
                     ", ".join(f"(H/L {h:g}, delta1/L {d:g})" for h, d in table.failed_points))
     return table
+
+
+def load_cell_table(path: str | Path) -> CellTable:
+    """Read ``cell_strains.csv``; refuse a grid that is not full and rectangular."""
+    return _grid_table(_read(path, CELL_COLUMNS, ("H_over_L", "delta1_over_L"), "cell table"), path, "cell table")
+
+
+@dataclass(frozen=True)
+class StripTable:
+    """A strip row's strains (the S15b supercell FE) on a grid of ``(H/L, delta1/L)``, bilinear between.
+
+    ``cells`` holds the supercell's ``eps_z``, ``eps_phi`` as a :class:`CellTable` (same interpolation, NaN
+    next to a failed point or outside the grid); ``strip_width_mm`` the ``2 w_e`` of each grid point.
+    """
+
+    cells: CellTable
+    strip_width_mm: np.ndarray   # (nH, nd)
+
+    @property
+    def bounds(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        return self.cells.bounds
+
+    @property
+    def source(self) -> str:
+        return self.cells.source
+
+    def strains(self, H_over_L, delta1_over_L) -> tuple[np.ndarray, np.ndarray]:
+        """``(eps_z, eps_phi)`` of a strip row, bilinear in ``(H/L, delta1/L)``."""
+        return self.cells.strains(H_over_L, delta1_over_L)
+
+
+def load_strip_table(path: str | Path) -> StripTable:
+    """Read ``strip_strains.csv``; refuse a grid that is not full and rectangular or a width that is not >= 0."""
+    what = "strip table"
+    df = _read(path, STRIP_COLUMNS, ("H_over_L", "delta1_over_L", "strip_width_mm"), what)
+    if (df["strip_width_mm"] < 0).any():
+        k = int(np.flatnonzero((df["strip_width_mm"] < 0).to_numpy())[0])
+        raise TableError(f"{what} {path}, data line {k + 1}: strip_width_mm = {df['strip_width_mm'].iloc[k]:g} < 0")
+    cells = _grid_table(df, path, what)
+    width = _grid(df, path, what)[2]["strip_width_mm"].to_numpy().reshape(cells.eps_z.shape)
+    return StripTable(cells, width)
 
 
 @dataclass(frozen=True)

@@ -12,7 +12,7 @@ included), both periodic, and the macro unknowns ``m`` of the kinematics,
     Pi = int_plastic W_p(F_p) dA + int_sheet W_gent(F_e) dA
          + int_plastic psi(|w_e - w_p|^2) dA + Pi_ext(m; load)
 
-is minimised by :mod:`kirigami.newton`.  One plastic node is pinned (rigid
+is minimised by :mod:`kirigami.fem.newton`.  One plastic node is pinned (rigid
 translation).  With the ``smeared`` elastomer the coating has no field of its
 own (``w_e = 0``: it sees the macro kinematics only) and there is no interface.
 """

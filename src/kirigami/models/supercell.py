@@ -1,6 +1,6 @@
 r"""FE check of strip removal (the paper's Fig. S15): periodic supercells with a bare-elastomer strip.
 
-The unit-cell FE of :mod:`kirigami.cell` on a periodic sheet of ``n`` cells
+The unit-cell FE of :mod:`kirigami.models.cell` on a periodic sheet of ``n`` cells
 around and one row, ``[0, n L] x [0, H]``, with a vertical strip of plastic cut
 away (``mesh_sheet(..., removed=[rect])``: the strip is ``"void"``, elastomer
 only).  Same fields, energies and pressure potential as the cell,
@@ -16,7 +16,9 @@ cases per ``(H/L, delta1/L)``:
 * ``cell`` (S15a): ``n = 1`` with a strip of width ``w_e`` inside the cell,
   centred at ``x = L/4`` (midway between the two hinge columns);
 * ``pair`` (S15b, the design's layout): ``n = 2``, a strip of width ``2 w_e``
-  in the first cell only, centred at ``x = L/4``.
+  in the first cell only, centred at ``x = L/4``.  Its strains over a grid of
+  ``(H/L, delta1/L)`` are the strip table (:func:`strip_record`, rules
+  ``strip_point``, ``strip_table``), which the designs can read in place of Eq. 8.
 
 Both remove the fraction ``w_e / L`` of the circumference, the same as Eq. 8,
 
@@ -50,24 +52,30 @@ log = logging.getLogger("kirigami")
 CASES = ("intact", "cell", "pair")
 
 
-def case_geometry(cfg: dict, H_over_L: float, d1_over_L: float, case: str):
-    """``(sheet, removed rectangles, w_e)`` of a supercell case (mm); ``w_e`` is the Eq. 8 width per cell."""
+def case_geometry(cfg: dict, H_over_L: float, d1_over_L: float, case: str, two_w_e: float | None = None):
+    """``(sheet, removed rectangles, w_e)`` of a supercell case (mm); ``w_e`` is the Eq. 8 width per cell.
+
+    ``two_w_e`` (mm), if given, replaces the rule's strip width ``2 w_e`` (:func:`strip_width`, the
+    ``removal.strip_rule``); ``0`` removes nothing (a check: the supercell is then the intact cell).
+    """
     if case not in CASES:
         raise ValueError(f"supercell case {case!r} is not one of {', '.join(CASES)}")
     p = kconfig.cell_params_mm(cfg, H_over_L, d1_over_L)
     L, H, d1 = p["L"], p["H"], p["delta1"]
     n = 2 if case == "pair" else 1
     sheet = geometry.Sheet(L=L, b=p["b"], delta2=p["delta2"], H=np.array([H]), delta1=np.full((1, n), d1))
-    two_w_e = float(strip_width(d1, L, p["b"], cfg["removal"]["strip_rule"]))
-    if case == "intact":
+    if two_w_e is None:
+        two_w_e = float(strip_width(d1, L, p["b"], cfg["removal"]["strip_rule"]))
+    two_w_e = float(two_w_e)
+    if case == "intact" or two_w_e == 0.0:
         return sheet, [], two_w_e / 2
     width = two_w_e if case == "pair" else two_w_e / 2
     return sheet, [strip_rect(0, 0.0, H, L, width, d1, p["b"])], two_w_e / 2
 
 
-def build_mesh(cfg: dict, H_over_L: float, d1_over_L: float, case: str) -> SheetMesh:
+def build_mesh(cfg: dict, H_over_L: float, d1_over_L: float, case: str, two_w_e: float | None = None) -> SheetMesh:
     """The periodic gmsh mesh of a supercell case, the strip ``"void"`` (elastomer only)."""
-    sheet, removed, _ = case_geometry(cfg, H_over_L, d1_over_L, case)
+    sheet, removed, _ = case_geometry(cfg, H_over_L, d1_over_L, case, two_w_e)
     return mesh_sheet(sheet, periodic_y=True, removed=removed, **MeshSizes.from_config(cfg["mesh"]).as_kwargs())
 
 
@@ -79,12 +87,13 @@ def removed_area(sheet_mesh: SheetMesh) -> float:
     return float(area[~sheet_mesh.plastic].sum())
 
 
-def solve_case(cfg: dict, H_over_L: float, d1_over_L: float, case: str, sheet_mesh: SheetMesh | None = None) -> dict:
-    """Inflate one supercell case to ``Pbar``: strains, cost, the removed width."""
+def solve_case(cfg: dict, H_over_L: float, d1_over_L: float, case: str, sheet_mesh: SheetMesh | None = None,
+               two_w_e: float | None = None) -> dict:
+    """Inflate one supercell case to ``Pbar``: strains, cost, the removed width (``two_w_e``: :func:`case_geometry`)."""
     t0 = time.perf_counter()
-    _, removed, w_e = case_geometry(cfg, H_over_L, d1_over_L, case)
+    _, removed, w_e = case_geometry(cfg, H_over_L, d1_over_L, case, two_w_e)
     if sheet_mesh is None:
-        sheet_mesh = build_mesh(cfg, H_over_L, d1_over_L, case)
+        sheet_mesh = build_mesh(cfg, H_over_L, d1_over_L, case, two_w_e)
     ext = cylinder_pressure(cfg["load"]["Pbar_N_per_mm"], sheet_mesh.width, sheet_mesh.height)
     problem = SheetProblem(sheet_mesh, Materials.from_config(cfg), affine_kinematics(), ext, order=cfg["mesh"]["order"])
     log.info("supercell %s H/L=%.3f delta1/L=%.3f: %d unknowns, %d triangles, removed %s", case, H_over_L, d1_over_L,
@@ -101,4 +110,21 @@ def solve_case(cfg: dict, H_over_L: float, d1_over_L: float, case: str, sheet_me
     else:
         rec.update({"eps_phi": None, "eps_z": None, "gamma": None})
         log.warning("supercell %s H/L=%.3f delta1/L=%.3f FAILED: %s", case, H_over_L, d1_over_L, path.reason)
+    return rec
+
+
+#: the strip table's columns (``tables/strip_strains.csv``, read by :func:`kirigami.inputs.tables.load_strip_table`)
+STRIP_FIELDS = ("H_over_L", "delta1_over_L", "strip_width_mm", "eps_z", "eps_phi", "converged")
+
+
+def strip_record(cfg: dict, H_over_L: float, d1_over_L: float, two_w_e: float | None = None) -> dict:
+    r"""One point of the strip table: the S15b supercell (``pair``) at ``(H/L, delta1/L)``.
+
+    Two cells around, a strip of ``2 w_e`` (the ``removal.strip_rule``, or ``two_w_e``) in the first, inflated
+    by :math:`\Pi_\mathrm{ext} = -\tfrac12 \bar P (2L) H \lambda_\varphi^2 \lambda_z`: its macro
+    ``eps_phi``, ``eps_z`` are a strip row's, what Eq. 8 estimates.  The record of :func:`solve_case` with
+    ``strip_width_mm = 2 w_e``.
+    """
+    rec = solve_case(cfg, H_over_L, d1_over_L, "pair", two_w_e=two_w_e)
+    rec["strip_width_mm"] = 2 * rec["w_e_mm"]
     return rec

@@ -27,33 +27,39 @@ def write_polyline_vtu(mesh: meshio.Mesh, path) -> None:
         meshio.write(str(tmp), mesh, file_format="vtu")
 
 
-def column_check(smk) -> None:
-    """The column FE of design ``wildcards.name`` against its superposition: table, summary, VTU files.
-
-    A column that does not converge still writes its summary (the distances ``None``) and fails the rule.
-    """
-    cfg, name = smk.params.cfg, smk.wildcards.name
-    check = check_design(cfg, name, smk.input.design, smk.params.n_phi, ColumnSettings.from_config(cfg["column"]),
-                         rows=smk.params.rows)
+def column_check_files(cfg: dict, name: str, design_csv, n_phi: int, rows, out: dict) -> dict:
+    """The column FE of design ``name`` against its superposition, written to ``out["csv"|"json"|"vtu"|"profile"]``;
+    the check's summary.  A column that does not converge still writes its summary (the distances ``None``)
+    and raises."""
+    check = check_design(cfg, name, design_csv, n_phi, ColumnSettings.from_config(cfg["column"]), rows=rows)
     if not check.converged:
-        write_json(smk.output.json, check.summary)
+        write_json(out["json"], check.summary)
         raise RuntimeError(f"column of design {name} did not converge: {check.summary['reason']}")
     problem, z = check.result.problem, check.result.z
-    write_csv(smk.output.csv, check.frame)
-    write_sheet_vtu(problem.sm.mesh, problem.vtu_fields(z), smk.output.vtu)
-    write_polyline_vtu(problem.profile_mesh(z), smk.output.profile)
-    write_json(smk.output.json, check.summary)
+    write_csv(out["csv"], check.frame)
+    write_sheet_vtu(problem.sm.mesh, problem.vtu_fields(z), out["vtu"])
+    write_polyline_vtu(problem.profile_mesh(z), out["profile"])
+    write_json(out["json"], check.summary)
+    return check.summary
+
+
+def column_check(smk) -> None:
+    """Rule ``column_check``: the column FE of design ``wildcards.name`` against its superposition."""
+    column_check_files(smk.params.cfg, smk.wildcards.name, smk.input.design, smk.params.n_phi, smk.params.rows,
+                       {k: smk.output[k] for k in ("csv", "json", "vtu", "profile")})
 
 
 def design_summary(smk) -> None:
     """A design's ``summary.json``: its ``design_summary.json`` plus, when column-checked, the check's distances."""
     check = json.loads(Path(smk.input.column[0]).read_text()) if smk.input.column else None
-    write_json(smk.output[0], summary_with_check(json.loads(Path(smk.input.summary).read_text()), check))
+    loop = json.loads(Path(smk.input.fe_loop[0]).read_text()) if smk.input.get("fe_loop") else None
+    write_json(smk.output[0], summary_with_check(json.loads(Path(smk.input.summary).read_text()), check, loop))
 
 
 def superposition_figure(smk) -> None:
     """Superposition against the column FE, one column of panels per checked design."""
     frames = [pd.read_csv(p) for p in smk.input.csvs]
     targets = [profile_points(p) for p in smk.input.targets]
-    fig = plot_superposition(smk.params.names, frames, records(smk.input.jsons), targets)
+    loops = list(zip([pd.read_csv(p) for p in smk.input.fe_csvs], records(smk.input.fe_jsons))) or None
+    fig = plot_superposition(smk.params.names, frames, records(smk.input.jsons), targets, loops)
     save_figure(fig, smk.output.png, smk.output.pdf)

@@ -99,11 +99,23 @@ def design_files(spec: DesignSpec, target_path, cell_table, ring_table, design_d
     return design
 
 
-def design_figure_files(name: str, design_csv, summary_json, png, pdf) -> None:
-    """The figure of a design (:func:`kirigami.plots.design.plot_design`) from its table and summary."""
+def fe_records(paths) -> dict | None:
+    """The column check and FE-true loop a design figure overlays, from ``[column_check.csv,
+    fe_column_check.csv, fe_design.csv, fe_loop.json]`` (None when not given)."""
+    if not paths:
+        return None
+    before, after, rows, loop = paths
+    return {"before": pd.read_csv(before), "after": pd.read_csv(after), "design": pd.read_csv(rows),
+            "loop": json.loads(Path(loop).read_text())}
+
+
+def design_figure_files(name: str, design_csv, summary_json, png, pdf, fe_paths=None) -> None:
+    """The figure of a design (:func:`kirigami.plots.design.plot_design`) from its table and summary, with
+    its column FE before and after the FE-true loop when ``fe_paths`` (:func:`fe_records`) are given."""
     record = json.loads(Path(summary_json).read_text())
     target = load_target(record["target"]["path"], record["kind"])
-    save_figure(fig_design.plot_design(name, pd.read_csv(design_csv), record, target), png, pdf)
+    fig = fig_design.plot_design(name, pd.read_csv(design_csv), record, target, fe_records(fe_paths))
+    save_figure(fig, png, pdf)
 
 
 def run_design(name: str, target_path, kind: str, n_rows: int, n_phi: int, cfg: dict, design_dir, figure_stem,
@@ -131,7 +143,8 @@ def design(smk) -> None:
 
 def design_figure(smk) -> None:
     """Rule ``design_figure``: ``<name>.png/.pdf`` from the design's table and summary."""
-    design_figure_files(smk.wildcards.name, smk.input.design, smk.input.summary, smk.output.png, smk.output.pdf)
+    design_figure_files(smk.wildcards.name, smk.input.design, smk.input.summary, smk.output.png, smk.output.pdf,
+                        list(smk.input.fe) or None)
 
 
 def jar_resolution(smk) -> None:

@@ -1,7 +1,9 @@
 """The removal stage (Fig. 4c-d, S15-S16, S19): the squash, the calabash and the supercell check of Eq. 8.
 
 Data rules ``squash``, ``calabash`` (a design directory: rows, cut patterns, shapes, design_summary.json and
-figure.json, what its figure draws), ``supercell_point`` (one FE supercell) and ``supercell_table``; figure
+figure.json, what its figure draws), ``supercell_point`` (one FE supercell) and ``supercell_table``,
+``strip_point`` (one S15b supercell of the strip table's grid) and ``strip_table`` (what the designs read with
+``removal.strip_model: supercell``); figure
 rules ``squash_figure``, ``calabash_figure`` and ``supercell_figure`` read what those wrote.  Every file is
 written atomically.
 """
@@ -23,9 +25,9 @@ from kirigami.design.squash import SHAPES, design_squash, squash_layout, squash_
 from kirigami.design.squash import figure_record as squash_figure_record
 from kirigami.files import write_csv, write_json
 from kirigami.geometry.cut_file import write_svg
-from kirigami.inputs.tables import load_cell_table, load_ring_table
+from kirigami.inputs.tables import StripTable, load_cell_table, load_ring_table, load_strip_table
 from kirigami.inputs.targets import load_squash_target, load_target
-from kirigami.models.supercell import solve_case
+from kirigami.models.supercell import STRIP_FIELDS, solve_case, strip_record
 from kirigami.pipeline.design import save_polydata
 from kirigami.pipeline.step import records, save_figure
 from kirigami.plots.removal import plot_calabash, plot_squash, plot_supercell
@@ -33,12 +35,22 @@ from kirigami.plots.removal import plot_calabash, plot_squash, plot_supercell
 log = logging.getLogger("kirigami")
 
 
+def strip_input(smk, cfg: dict, paths: dict[str, str]) -> StripTable | None:
+    """The strip table with ``removal.strip_model: supercell`` (its path added to ``paths``), else None (Eq. 8)."""
+    if cfg["removal"].get("strip_model", "eq8") != "supercell":
+        return None
+    paths["strip_table"] = str(smk.input.strip_table)
+    log.info("strip rows from the supercell FE table %s (removal.strip_model = supercell)", paths["strip_table"])
+    return load_strip_table(paths["strip_table"])
+
+
 def squash(smk) -> None:
     """The squash's designs: rows (improved, first, joint), cut patterns, shapes, summary, figure record."""
     cfg, out = smk.params.cfg, smk.output
     paths = {k: str(smk.input[k]) for k in ("target", "cell_table", "ring_table")}
     ring = load_ring_table(paths["ring_table"], cfg["ring"]["H_over_L"], cfg["ring"]["stiff_delta1_over_L"])
-    d = design_squash(cfg, load_squash_target(paths["target"]), load_cell_table(paths["cell_table"]), ring)
+    strips = strip_input(smk, cfg, paths)
+    d = design_squash(cfg, load_squash_target(paths["target"]), load_cell_table(paths["cell_table"]), ring, strips)
     geometry, ring_settings = Geometry.from_config(cfg["geometry"]), RingSettings.from_config(cfg["ring"])
     improved, first, joint = (squash_layout(d, k, geometry, ring_settings) for k in ("improved", "first", "joint"))
     write_csv(out.design, improved.rows)
@@ -59,7 +71,9 @@ def calabash(smk) -> None:
     """The calabash's designs: rows (with strips, first), cut pattern, shape, summary, figure record."""
     cfg, out = smk.params.cfg, smk.output
     paths = {k: str(smk.input[k]) for k in ("target", "cell_table")}
-    d = design_calabash(cfg, load_target(paths["target"], "axisymmetric"), load_cell_table(paths["cell_table"]))
+    strips = strip_input(smk, cfg, paths)
+    d = design_calabash(cfg, load_target(paths["target"], "axisymmetric"), load_cell_table(paths["cell_table"]),
+                        strips)
     write_csv(out.design, d.improved_rows())
     write_csv(out.first, d.first_rows())
     sheet, rects = calabash_layout(d, Geometry.from_config(cfg["geometry"]))
@@ -87,6 +101,23 @@ def supercell_table(smk) -> None:
         log.info("supercell H/L=%.3f d=%.3f: eps_phi intact %s, S15a %s, S15b %s, Eq. 8 %s", r["H_over_L"],
                  r["delta1_over_L"], r.get("eps_phi_intact"), r.get("eps_phi_cell"), r.get("eps_phi_pair"),
                  r.get("eps_tot_eq8"))
+
+
+def strip_point(smk) -> None:
+    """One point ``(H, d)`` of the strip table: the S15b supercell (two cells, a strip ``2 w_e`` in one) by FE."""
+    w = smk.wildcards
+    write_json(smk.output[0], strip_record(smk.params.cfg, float(w.H), float(w.d)))
+
+
+def strip_table(smk) -> None:
+    """tables/strip_strains.csv: the strip points, one line per ``(H/L, delta1/L)`` (strains NaN where failed)."""
+    frame = pd.DataFrame(records(smk.input))[list(STRIP_FIELDS)].sort_values(["H_over_L", "delta1_over_L"])
+    write_csv(smk.output.csv, frame)
+    failed = frame[~frame["converged"].astype(bool)]
+    if len(failed):
+        log.warning("strip table: %d point(s) did not converge: %s", len(failed),
+                    ", ".join(f"({h:g}, {d:g})" for h, d in zip(failed["H_over_L"], failed["delta1_over_L"])))
+    log.info("strip table: %d points, eps_phi %.3f to %.3f", len(frame), frame["eps_phi"].min(), frame["eps_phi"].max())
 
 
 def squash_figure(smk) -> None:

@@ -6,6 +6,8 @@ points ``(r^i, z^i)`` joined as in the design figure), the column FE's meridian
 ``(r(Y), z(Y))`` with its rows' points, all mirrored about the axis; (bottom)
 per row the FE minus superposition in ``r`` and ``z`` (and, when the rows were
 also solved as cells on the column's mesh, the FE minus that superposition).
+With the FE-true loop's result (``fe_column_check.csv``, ``fe_loop.json``) the top panel also shows the kept
+iterate's FE rows, and the bottom one each row's FE distance to the target before and after the loop.
 """
 
 from __future__ import annotations
@@ -16,10 +18,28 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from kirigami.design.forward import polyline_distance  # noqa: E402
 
-def plot_superposition(names, frames, summaries, targets) -> plt.Figure:
+
+def plot_loop(ax, ax_d, frame, loop_frame, loop: dict, pts: np.ndarray) -> str:
+    """The FE-true loop's kept FE rows on the profile panel ``ax``, and on ``ax_d`` each row's FE distance to
+    the target before (the table design) and after; the title's line of distances."""
+    for s in (1, -1):
+        ax.plot(s * loop_frame.r_fe_mm, loop_frame.z_fe_mm, "D", color="C2", ms=4,
+                label=f"column FE after the FE-true loop (iteration {loop['kept_iteration']})" if s == 1 else None)
+    before = polyline_distance(frame[["r_fe_mm", "z_fe_mm"]].to_numpy(), pts)
+    ax_d.plot(frame["index"], before, "v:", color="0.4", ms=3, label="FE to target, before the loop")
+    ax_d.plot(loop_frame["index"], loop_frame.distance_to_target_mm, "D-", color="C2", ms=3,
+              label="FE to target, after the loop")
+    b = loop["before"]
+    return (f"\nFE to target: max {b['fe_target_max_mm']:.2f} -> {loop['fe_target_max_mm']:.2f} mm, "
+            f"rms {b['fe_target_rms_mm']:.2f} -> {loop['fe_target_rms_mm']:.2f} mm")
+
+
+def plot_superposition(names, frames, summaries, targets, loops=None) -> plt.Figure:
     """``names[k]``: its ``column_check.csv`` table ``frames[k]``, its ``column_check.json`` record
-    ``summaries[k]`` and its target's ``(r, z)`` points ``targets[k]``; one column of panels each."""
+    ``summaries[k]`` and its target's ``(r, z)`` points ``targets[k]``; one column of panels each.
+    ``loops[k]``: ``(fe_column_check frame, fe_loop record)`` of the design's FE-true loop, or None."""
     n = len(names)
     fig, axes = plt.subplots(2, n, figsize=(4.6 * n, 9.0), squeeze=False,
                              gridspec_kw={"height_ratios": [3, 1.2]})
@@ -46,9 +66,10 @@ def plot_superposition(names, frames, summaries, targets) -> plt.Figure:
         ax.set_aspect("equal")
         ax.set_xlabel("r (mm)")
         ax.set_ylabel("z (mm)")
+        loop_line = plot_loop(ax, ax_d, frame, *loops[k], pts) if loops and loops[k] else ""
         ax.set_title(f"{name}: {summ['n_rows']} rows, $n_\\varphi$ = {summ['n_phi']}\n"
                      f"FE vs superposition: max {summ['column_check_max_mm']:.2f} mm, "
-                     f"rms {summ['column_check_rms_mm']:.2f} mm", fontsize=9)
+                     f"rms {summ['column_check_rms_mm']:.2f} mm{loop_line}", fontsize=9)
         ax.legend(fontsize=6.5, loc="lower center")
         i = frame["index"].to_numpy()
         ax_d.axhline(0.0, color="0.6", lw=0.6)

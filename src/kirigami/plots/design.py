@@ -111,13 +111,35 @@ def _path(name: str, rows: pd.DataFrame, summary: dict, target, axes) -> None:
     ax_b.set_title("(b) design map", fontsize=10, loc="left")
 
 
-def plot_design(name: str, rows: pd.DataFrame, summary: dict, target) -> plt.Figure:
-    """Target vs predicted shape and the design map, from the design's table (``design.csv``) and summary."""
+def fe_overlay(axes, fe: dict) -> None:
+    """A column-checked design's FE rows before the FE-true loop (``column_check.csv``) and after it
+    (``fe_column_check.csv``) on the profile panel, and the FE-true design's rows (``fe_design.csv``) on the map."""
+    ax, ax_h, ax_d = axes
+    before, after, rows, loop = fe["before"], fe["after"], fe["design"], fe["loop"]
+    b = loop["before"]
+    for s in (1, -1):
+        first = s == 1
+        ax.plot(s * before.r_fe_mm, before.z_fe_mm, "s", color="C3", ms=4, mfc="none",
+                label=f"column FE, table design (max {b['fe_target_max_mm']:.2f} mm)" if first else None)
+        ax.plot(s * after.r_fe_mm, after.z_fe_mm, "D", color="C2", ms=4,
+                label=f"column FE, FE-true design (max {loop['fe_target_max_mm']:.2f} mm)" if first else None)
+    i = np.arange(len(rows))
+    ax_h.plot(rows["H_over_L"], i, "D", color="C2", ms=4, label="FE-true design")
+    ax_d.plot(rows["delta1_over_L"], i, "D", color="C2", ms=4)
+    ax_h.legend(fontsize=7, loc="upper right")
+    ax.legend(fontsize=7, loc="lower center")
+
+
+def plot_design(name: str, rows: pd.DataFrame, summary: dict, target, fe: dict | None = None) -> plt.Figure:
+    """Target vs predicted shape and the design map, from the design's table (``design.csv``) and summary;
+    with ``fe`` (an axisymmetric design's column check and FE-true loop: :func:`fe_overlay`) their FE rows."""
     fig = plt.figure(figsize=(11, 6.2))
     gs = fig.add_gridspec(1, 3, width_ratios=[1.6, 1, 1], wspace=0.35)
     axes = [fig.add_subplot(gs[0, 0]), fig.add_subplot(gs[0, 1])]
     axes.append(fig.add_subplot(gs[0, 2], sharey=axes[1]))
     (_axisymmetric if summary["kind"] == "axisymmetric" else _path)(name, rows, summary, target, axes)
+    if fe is not None:
+        fe_overlay(axes, fe)
     fig.text(0.5, -0.02, _objectives_text(summary), ha="center", va="top", fontsize=8, family="monospace")
     return fig
 

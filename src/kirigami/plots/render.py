@@ -14,7 +14,7 @@ laser cutter gets, so what is drawn is what is cut, removed regions included):
 each slit path becomes its centre segment (along the principal axis of its
 outline's points, midway across them), subdivided and wrapped on the cylinder,
 ``(x, y) -> (R cos(2 pi (x - L/2) / W), R sin(...), y)``: the centre of
-column 0 at angle 0, as the balloon frames (:mod:`kirigami.balloon`) and the
+column 0 at angle 0, as the balloon frames (:mod:`kirigami.design.balloons`) and the
 path designs (stiff column 0 bends towards ``+x``) have it.
 
 No display is needed: on Linux without ``DISPLAY`` the VTK wheel's EGL
