@@ -177,3 +177,4 @@ fe_loop:                    # FE-true designs (rule fe_loop): correct each check
   goal_rms_mm: 0.5          # ... and their rms within this
   min_improvement: 0.05     # stop when the rms falls by less than 5 %
   relaxation: 1.0           # fraction of each new correction taken
+  goals: {squash: [2.0, 1.0], calabash: [2.0, 1.0]}  # per design, [max, rms] (mm) replacing the two goals above

@@ -1,13 +1,16 @@
 """The FE-true loop (kirigami.design.fe_loop): it closes a design against a column whose coupling is known,
 and against the real column FE of a small design on a coarse mesh."""
 
+import json
+
 import numpy as np
 import pytest
 import yaml
 
 from coarse import coarse
 from conftest import ROOT
-from design_tables import fast_config, write_cell_table
+from design_tables import fast_config, write_cell_table, write_ring_table
+from kirigami import cli
 from kirigami.checks.column import ColumnSettings
 from kirigami.design.fe_loop import FeRows, LoopSettings, fe_correction, fe_target_distances, fe_true_loop
 from kirigami.design.optimisers import OptimiserSettings, optimise, best_run
@@ -120,3 +123,40 @@ def test_the_loop_on_the_real_column_fe_of_a_small_design(tmp_path):
     assert rms[0] > 2.0 and all(h["converged"] for h in res.history)
     assert rms[2] < rms[1] < rms[0] and rms[2] < 0.7 * rms[0]
     assert res.kept_iteration == 2
+
+
+def test_kirigami_design_fe_check_writes_the_loop_and_its_distances(tmp_path, capsys):
+    """``kirigami design --fe-check`` on a user's target (coarse mesh, one corrected redesign): the column
+    check, the FE-true rows and their cut file beside the design, and the distances in its summary.json."""
+    cfg = coarse(yaml.safe_load(open(ROOT / "config.yaml")))
+    cfg["designs"]["optimisers"].update(fast_config()["designs"]["optimisers"])
+    cfg["column"] = {**cfg["column"], "load_steps": 4}
+    cfg["fe_loop"] = {**cfg["fe_loop"], "max_iterations": 1}
+    cfg["out_dir"] = str(tmp_path / "results")
+    (tmp_path / "config.yaml").write_text(yaml.safe_dump(cfg))
+    cells = write_cell_table(tmp_path / "cells.csv")
+    tgt = tmp_path / "target.csv"
+    tgt.write_text("r,z\n50.0,0.0\n50.0,8.0\n62.0,30.0\n62.0,42.0\n")
+    out = tmp_path / "out"
+    rc = cli.main(["design", "--target", str(tgt), "--kind", "axisymmetric", "--rows", "3", "--n-phi", "25",
+                   "--out", str(out), "--config", str(tmp_path / "config.yaml"), "--cell-table", str(cells),
+                   "--methods", "lbfgsb-multistart", "--fe-check"])
+    msg = capsys.readouterr()
+    assert rc == 0, msg.err
+    assert "after the FE-true loop" in msg.out
+    for f in ("column_check.csv", "column_check.json", "fe_design.csv", "fe_column_check.csv", "fe_loop.json",
+              "fe_cut_pattern.svg", "target.png"):
+        assert (out / f).is_file(), f
+    summary = json.loads((out / "summary.json").read_text())
+    loop = json.loads((out / "fe_loop.json").read_text())
+    assert summary["fe_target_max_mm"] == loop["fe_target_max_mm"] and summary["fe_loop"]["iterations"] == 1
+    assert summary["fe_target_before"]["fe_target_max_mm"] > 0 and summary["fe_loop_s"] > 0
+
+
+def test_fe_check_of_a_path_design_is_refused_before_any_compute(tmp_path, capsys):
+    rc = cli.main(["design", "--target", str(ROOT / "resources" / "targets" / "hook.csv"), "--kind", "path",
+                   "--rows", "5", "--n-phi", "8", "--out", str(tmp_path / "o"), "--ring-table",
+                   str(write_ring_table(tmp_path / "ring.csv")), "--fe-check"])
+    err = capsys.readouterr().err
+    assert rc == 2 and "--fe-check" in err and "axisymmetric" in err
+    assert not (tmp_path / "o").exists()

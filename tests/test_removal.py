@@ -108,6 +108,18 @@ def test_removal_never_makes_an_infeasible_pattern():
         strips.strip_width(0.36, L, B, "wide")
     with pytest.raises(strips.RemovalError, match="even number"):
         strips.strip_cells(15)
+    with pytest.raises(strips.RemovalError, match="delta1 hinges"):
+        strips.check_strip(5.28 + 1e-3, L, 0.36)  # a micrometre-scale rounding passes, a tenth of a millimetre not
+
+
+def test_a_strip_of_the_paper_rule_read_back_from_its_design_table_is_cut():
+    """2 w_e = L/2 - 2 delta1 exactly, both rounded to 10 significant digits (design.csv): the strip still
+    fits (the calabash's supercell design was refused by the column check for a 1e-9 mm excess)."""
+    d1 = 0.1569583211 * L
+    two_w_e = float(f"{L / 2 - 2 * d1 + 4e-9:.10g}")
+    assert two_w_e > L / 2 - 2 * d1
+    strips.check_strip(two_w_e, L, d1)
+    assert strips.strip_rect(0, 0.0, 6.0, L, two_w_e, d1)[2] > 0
     with pytest.raises(strips.RemovalError, match="m <="):
         neck.removed_columns(0, 16, 4)
     # every delta1 of the design range leaves room for the per-row strip

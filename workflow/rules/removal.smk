@@ -49,7 +49,8 @@ rule squash_figure:
     input:
         target=config["removal"]["squash"]["target"],
         figure=f"{OUT}/designs/squash/figure.json",
-        code=plot_code("removal"),
+        fe=[f"{OUT}/designs/squash/{f}" for f in FE_FIGURE_FILES] if "squash" in COLUMN_DESIGNS else [],
+        code=plot_code("removal", "design"),
     output:
         png=f"{OUT}/figures/squash.png",
         pdf=f"{OUT}/figures/squash.pdf",
@@ -98,7 +99,8 @@ rule calabash_figure:
     input:
         target=config["removal"]["calabash"]["target"],
         figure=f"{OUT}/designs/calabash/figure.json",
-        code=plot_code("removal"),
+        fe=[f"{OUT}/designs/calabash/{f}" for f in FE_FIGURE_FILES] if "calabash" in COLUMN_DESIGNS else [],
+        code=plot_code("removal", "design"),
     output:
         png=f"{OUT}/figures/calabash.png",
         pdf=f"{OUT}/figures/calabash.pdf",

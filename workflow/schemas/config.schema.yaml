@@ -420,3 +420,11 @@ properties:
       goal_rms_mm: {type: number, exclusiveMinimum: 0.0, description: "... and their rms at most this"}
       min_improvement: {type: number, minimum: 0.0, maximum: 1.0, description: "stop when the rms falls by less than this fraction"}
       relaxation: {type: number, exclusiveMinimum: 0.0, maximum: 1.0, description: "fraction of each new correction taken (1: the plain fixed point)"}
+      goals:
+        type: object
+        description: per design, [max, rms] (mm) replacing goal_max_mm and goal_rms_mm
+        additionalProperties:
+          type: array
+          minItems: 2
+          maxItems: 2
+          items: {type: number, exclusiveMinimum: 0.0}

@@ -19,8 +19,9 @@ exactly where the FE did), and the next design minimises Eq. 1 on the corrected 
 ``u_k`` and smoothed as the table design is (:mod:`kirigami.design.smoothness`): Eq. 1 has a valley of
 equal fits, and a point of it that jumps with the correction would change the coupling it corrects.  At a fixed point the FE rows are
 the corrected superposition's, which lies on the target.  The loop stops when the FE rows meet the
-goal, when the distance stops falling (by less than ``min_improvement``), or after ``max_iterations``;
-the iterate kept is the one whose FE lies closest to the target.
+goal, when its distance to the goal stops falling (by less than ``min_improvement``), or after
+``max_iterations``; the iterate kept is the one closest to the goal, ``max(max / goal_max, rms / goal_rms)``
+(:meth:`LoopSettings.score`: an iterate that gains in rms but misses the top by more is not closer).
 
 The FE distance to the target (:func:`fe_target_distances`): each FE row's ``(r^i, z^i)`` to the target
 polyline, and the height error ``|z_top_FE - H_A|`` of the top, their max and rms.
@@ -31,7 +32,7 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Callable
 
 import numpy as np
@@ -47,7 +48,7 @@ log = logging.getLogger("kirigami")
 
 @dataclass(frozen=True)
 class LoopSettings:
-    """The config's ``fe_loop`` section: when to stop, and how much of each correction to take."""
+    """The config's ``fe_loop`` section: the goals, when to stop, and how much of each correction to take."""
 
     max_iterations: int = 3
     goal_max_mm: float = 1.0
@@ -56,9 +57,15 @@ class LoopSettings:
     relaxation: float = 1.0
 
     @classmethod
-    def from_config(cls, section: dict) -> "LoopSettings":
-        return cls(int(section["max_iterations"]), float(section["goal_max_mm"]), float(section["goal_rms_mm"]),
-                   float(section["min_improvement"]), float(section["relaxation"]))
+    def from_config(cls, section: dict, name: str = "") -> "LoopSettings":
+        """The section's settings; ``goals[name] = [max, rms]`` (mm) replaces the goals for design ``name``."""
+        goal_max, goal_rms = section.get("goals", {}).get(name, (section["goal_max_mm"], section["goal_rms_mm"]))
+        return cls(int(section["max_iterations"]), float(goal_max), float(goal_rms), float(section["min_improvement"]),
+                   float(section["relaxation"]))
+
+    def score(self, rec: dict) -> float:
+        """How far an iterate is from the goals: ``max(max / goal_max, rms / goal_rms)`` (at most 1: met)."""
+        return max(rec["fe_target_max_mm"] / self.goal_max_mm, rec["fe_target_rms_mm"] / self.goal_rms_mm)
 
 
 @dataclass
@@ -87,9 +94,9 @@ class LoopResult:
     u: np.ndarray
     problem: AxisymmetricProblem
     fe: FeRows
-    history: list[dict] = field(default_factory=list)
-    kept_iteration: int = 0
-    wall_s: float = 0.0
+    history: list[dict]
+    kept_iteration: int
+    wall_s: float
 
 
 def fe_target_distances(fe: FeRows, target: Target) -> dict[str, float]:
@@ -144,7 +151,7 @@ def redesign(problem: AxisymmetricProblem, u: np.ndarray, optimiser: OptimiserSe
 
 
 def _met(rec: dict, s: LoopSettings) -> bool:
-    return rec["converged"] and rec["fe_target_max_mm"] <= s.goal_max_mm and rec["fe_target_rms_mm"] <= s.goal_rms_mm
+    return rec["converged"] and s.score(rec) <= 1.0
 
 
 def fe_true_loop(problem: AxisymmetricProblem, u0: np.ndarray, fe0: FeRows, solve: ColumnSolve, target: Target,
@@ -159,8 +166,10 @@ def fe_true_loop(problem: AxisymmetricProblem, u0: np.ndarray, fe0: FeRows, solv
     rec = _iteration_record(0, problem, u0, None, fe0, target, t_start)
     log.info("FE loop %s, iteration 0 (the table design): FE to target max %.3f mm, rms %.3f mm", name,
              rec.get("fe_target_max_mm", np.nan), rec.get("fe_target_rms_mm", np.nan))
-    best = LoopResult(u0, problem, fe0, [rec], 0)
-    u, fe, prob, best_rms = u0, fe0, problem, rec.get("fe_target_rms_mm", np.inf)
+    best = LoopResult(u0, problem, fe0, [rec], 0, 0.0)
+    u, fe, prob = u0, fe0, problem
+    best_score = settings.score(rec) if fe0.converged else np.inf
+    rec["goal_score"] = best_score
     for k in range(1, settings.max_iterations + 1):
         if _met(rec, settings) or not fe.converged:
             break
@@ -179,9 +188,11 @@ def fe_true_loop(problem: AxisymmetricProblem, u0: np.ndarray, fe0: FeRows, solv
                  name, k, rec["fe_target_max_mm"], rec["fe_target_rms_mm"], rec["fe_height_error_mm"],
                  rec["superposition_objective_mm"], rec["design_change"]["H_over_L_max"],
                  rec["design_change"]["delta1_over_L_max"], rec["newton_iterations"], rec["iteration_s"])
-        improved = rec["fe_target_rms_mm"] < best_rms * (1.0 - settings.min_improvement)
-        if rec["fe_target_rms_mm"] < best_rms:
-            best_rms = rec["fe_target_rms_mm"]
+        score = settings.score(rec)
+        rec["goal_score"] = score
+        improved = score < best_score * (1.0 - settings.min_improvement)
+        if score < best_score:
+            best_score = score
             best.u, best.problem, best.fe, best.kept_iteration = u_new, prob, fe, k
         u = u_new
         if not improved:

@@ -16,6 +16,9 @@ import numpy as np
 
 STRIP_RULES = ("paper", "tip_to_tip")
 TOL = 1e-9
+#: how far (mm) a strip may pass the hinge columns before it is refused: the rounding of a design table
+#: read back from its CSV (10 significant digits), far below any cutter's resolution
+CUT_TOL = 1e-6
 
 
 class RemovalError(ValueError):
@@ -37,8 +40,8 @@ def check_strip(two_w_e, L: float, delta1, b: float = 0.0, where: str = "") -> N
         raise RemovalError(f"removed strip width 2 w_e = {two_w_e} mm{at} is not narrower than the cell "
                            f"(L = {L:g} mm): it would cut the row apart")
     lim = L / 2 - 2 * d
-    if np.any(w > lim + TOL):
-        k = int(np.flatnonzero(w > lim + TOL)[0]) if w.ndim else 0
+    if np.any(w > lim + CUT_TOL):
+        k = int(np.flatnonzero(w > lim + CUT_TOL)[0]) if w.ndim else 0
         raise RemovalError(f"removed strip width 2 w_e = {float(w.flat[k]):.4g} mm{at} is wider than the space "
                            f"between the cell's hinge columns, L/2 - 2 delta1 = {float(lim.flat[k]):.4g} mm "
                            f"(delta1 = {float(d.flat[k]):.4g} mm): it would cut through the delta1 hinges")

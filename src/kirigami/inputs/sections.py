@@ -8,20 +8,26 @@ in the config (an integer stays an integer), so records built from them are unch
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 
 @dataclass(frozen=True)
-class Geometry:
+class Section:
+    """A config section as a frozen record: each field is the section's key of the same name."""
+
+    @classmethod
+    def from_config(cls, section: dict):
+        """The record of ``section`` (its keys named by the fields; other keys are not read)."""
+        return cls(**{f.name: section[f.name] for f in fields(cls)})
+
+
+@dataclass(frozen=True)
+class Geometry(Section):
     """The ``geometry`` section: cell width ``L`` (mm), hinge ``delta2 = delta2_over_L L``, slit width ``b`` (mm)."""
 
     L_mm: float
     delta2_over_L: float
     slit_width_mm: float
-
-    @classmethod
-    def from_config(cls, geometry: dict) -> "Geometry":
-        return cls(geometry["L_mm"], geometry["delta2_over_L"], geometry["slit_width_mm"])
 
     def cell_mm(self, H_over_L: float, d1_over_L: float) -> dict[str, float]:
         """Physical sizes (mm) of the cell ``(H/L, delta1/L)``: ``H = (H/L) L``, ``delta1 = (delta1/L) L``."""
@@ -31,13 +37,9 @@ class Geometry:
 
 
 @dataclass(frozen=True)
-class RingSettings:
+class RingSettings(Section):
     """The ``ring`` section: ``n_cells`` around the ring, its rows' ``H/L`` and the stiff cell's ``delta1/L``."""
 
     n_cells: int
     H_over_L: float
     stiff_delta1_over_L: float
-
-    @classmethod
-    def from_config(cls, ring: dict) -> "RingSettings":
-        return cls(ring["n_cells"], ring["H_over_L"], ring["stiff_delta1_over_L"])

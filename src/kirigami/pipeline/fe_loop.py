@@ -147,7 +147,7 @@ def fe_loop_files(cfg: dict, name: str, design_csv, check_csv, check_json, targe
     if miss > 1e-6:
         raise ValueError(f"design {name}: the rebuilt Eq. 1 problem misses the design's eps_phi by {miss:.3g}")
     fe0 = check_fe_rows(pd.read_csv(check_csv), json.loads(Path(check_json).read_text()))
-    settings = LoopSettings.from_config(cfg["fe_loop"])
+    settings = LoopSettings.from_config(cfg["fe_loop"], name)
     optimiser = OptimiserSettings.from_config(cfg["designs"]["optimisers"])
     solve = column_solver(cfg, name, n_phi, ColumnSettings.from_config(cfg["column"]))
     result = fe_true_loop(problem, u0, fe0, solve, target, settings, optimiser, name=name)

@@ -28,7 +28,7 @@ from kirigami.geometry.cut_file import write_svg
 from kirigami.inputs.tables import StripTable, load_cell_table, load_ring_table, load_strip_table
 from kirigami.inputs.targets import load_squash_target, load_target
 from kirigami.models.supercell import STRIP_FIELDS, solve_case, strip_record
-from kirigami.pipeline.design import save_polydata
+from kirigami.pipeline.design import fe_records, save_polydata
 from kirigami.pipeline.step import records, save_figure
 from kirigami.plots.removal import plot_calabash, plot_squash, plot_supercell
 
@@ -126,14 +126,17 @@ def squash_figure(smk) -> None:
     shapes_ = {k: SquashShape.from_record(v) for k, v in rec["shapes"].items()}
     bulbs = {"per-row $w_e$": rec["bulbs"]["per_row"],
              f"constant $w_e$ = {rec['constant_w_e_mm']:g} mm": rec["bulbs"]["constant"]}
-    fig = plot_squash(load_squash_target(smk.input.target), shapes_, rec["mismatch_mm"], rec["R_mm"], bulbs)
+    fig = plot_squash(load_squash_target(smk.input.target), shapes_, rec["mismatch_mm"], rec["R_mm"], bulbs,
+                      fe_records(list(smk.input.get("fe", [])) or None))
     save_figure(fig, smk.output.png, smk.output.pdf)
 
 
 def calabash_figure(smk) -> None:
     """Target vs the calabash without and with strips, and its design map (Fig. S19)."""
     rec = json.loads(Path(smk.input.figure).read_text())
-    save_figure(plot_calabash(load_target(smk.input.target, "axisymmetric"), rec), smk.output.png, smk.output.pdf)
+    fe = fe_records(list(smk.input.get("fe", [])) or None)
+    fig = plot_calabash(load_target(smk.input.target, "axisymmetric"), rec, fe)
+    save_figure(fig, smk.output.png, smk.output.pdf)
 
 
 def supercell_figure(smk) -> None:

@@ -25,11 +25,11 @@ def plot_loop(ax, ax_d, frame, loop_frame, loop: dict, pts: np.ndarray) -> str:
     """The FE-true loop's kept FE rows on the profile panel ``ax``, and on ``ax_d`` each row's FE distance to
     the target before (the table design) and after; the title's line of distances."""
     for s in (1, -1):
-        ax.plot(s * loop_frame.r_fe_mm, loop_frame.z_fe_mm, "D", color="C2", ms=4,
+        ax.plot(s * loop_frame.r_fe_mm, loop_frame.z_fe_mm, "D", color="C4", ms=4,
                 label=f"column FE after the FE-true loop (iteration {loop['kept_iteration']})" if s == 1 else None)
     before = polyline_distance(frame[["r_fe_mm", "z_fe_mm"]].to_numpy(), pts)
     ax_d.plot(frame["index"], before, "v:", color="0.4", ms=3, label="FE to target, before the loop")
-    ax_d.plot(loop_frame["index"], loop_frame.distance_to_target_mm, "D-", color="C2", ms=3,
+    ax_d.plot(loop_frame["index"], loop_frame.distance_to_target_mm, "D-", color="C4", ms=3,
               label="FE to target, after the loop")
     b = loop["before"]
     return (f"\nFE to target: max {b['fe_target_max_mm']:.2f} -> {loop['fe_target_max_mm']:.2f} mm, "

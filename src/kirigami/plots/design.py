@@ -111,22 +111,31 @@ def _path(name: str, rows: pd.DataFrame, summary: dict, target, axes) -> None:
     ax_b.set_title("(b) design map", fontsize=10, loc="left")
 
 
-def fe_overlay(axes, fe: dict) -> None:
+def fe_rows_on_profile(ax, fe: dict) -> None:
     """A column-checked design's FE rows before the FE-true loop (``column_check.csv``) and after it
-    (``fe_column_check.csv``) on the profile panel, and the FE-true design's rows (``fe_design.csv``) on the map."""
-    ax, ax_h, ax_d = axes
-    before, after, rows, loop = fe["before"], fe["after"], fe["design"], fe["loop"]
-    b = loop["before"]
+    (``fe_column_check.csv``), mirrored about the axis, on a profile panel."""
+    before, after, loop = fe["before"], fe["after"], fe["loop"]
     for s in (1, -1):
         first = s == 1
         ax.plot(s * before.r_fe_mm, before.z_fe_mm, "s", color="C3", ms=4, mfc="none",
-                label=f"column FE, table design (max {b['fe_target_max_mm']:.2f} mm)" if first else None)
-        ax.plot(s * after.r_fe_mm, after.z_fe_mm, "D", color="C2", ms=4,
+                label=f"column FE, table design (max {loop['before']['fe_target_max_mm']:.2f} mm)" if first else None)
+        ax.plot(s * after.r_fe_mm, after.z_fe_mm, "D", color="C4", ms=4,
                 label=f"column FE, FE-true design (max {loop['fe_target_max_mm']:.2f} mm)" if first else None)
+
+
+def fe_rows_on_map(ax_h, ax_d, rows: pd.DataFrame) -> None:
+    """The FE-true design's ``H/L`` and ``delta1/L`` (``fe_design.csv``) as markers on the design map."""
     i = np.arange(len(rows))
-    ax_h.plot(rows["H_over_L"], i, "D", color="C2", ms=4, label="FE-true design")
-    ax_d.plot(rows["delta1_over_L"], i, "D", color="C2", ms=4)
+    ax_h.plot(rows["H_over_L"], i, "D", color="C4", ms=4, label="FE-true design")
+    ax_d.plot(rows["delta1_over_L"], i, "D", color="C4", ms=4)
     ax_h.legend(fontsize=7, loc="upper right")
+
+
+def fe_overlay(axes, fe: dict) -> None:
+    """:func:`fe_rows_on_profile` and :func:`fe_rows_on_map` on a design figure's three panels."""
+    ax, ax_h, ax_d = axes
+    fe_rows_on_profile(ax, fe)
+    fe_rows_on_map(ax_h, ax_d, fe["design"])
     ax.legend(fontsize=7, loc="lower center")
 
 

@@ -26,7 +26,7 @@ from matplotlib.figure import Figure  # noqa: E402
 from kirigami.design.neck import SquashShape  # noqa: E402
 from kirigami.design.silhouettes import predicted_silhouette, target_silhouette  # noqa: E402
 from kirigami.inputs.targets import SquashTarget, Target  # noqa: E402
-from kirigami.plots.design import profile_axes  # noqa: E402
+from kirigami.plots.design import fe_rows_on_map, fe_rows_on_profile, profile_axes  # noqa: E402
 
 
 def _outline(ax: Axes, poly: shapely.Geometry, **kw) -> None:
@@ -42,8 +42,9 @@ def _profile(p: dict) -> tuple[np.ndarray, np.ndarray]:
 
 
 def plot_squash(target: SquashTarget, shapes: dict[str, SquashShape], mismatch: dict, R: float,
-                bulbs: dict[str, dict] | None = None) -> Figure:
-    """Target vs the first, improved and joint squash designs (+ the S16 bulbs: ``{label: profile record}``)."""
+                bulbs: dict[str, dict] | None = None, fe: dict | None = None) -> Figure:
+    """Target vs the first, improved and joint squash designs (+ the S16 bulbs: ``{label: profile record}``);
+    with ``fe``, the improved bulb's column FE before and after the FE-true loop on its panel."""
     tgt = target_silhouette(target)
     n = len(shapes) + (1 if bulbs else 0)
     fig, axes = plt.subplots(1, n, figsize=(4.2 * n, 6.4), gridspec_kw={"width_ratios": [1] * len(shapes)
@@ -67,6 +68,8 @@ def plot_squash(target: SquashTarget, shapes: dict[str, SquashShape], mismatch: 
         m = mismatch[key]
         ax.set_title(f"{titles.get(key, key)}\nsilhouette mismatch {m['silhouette_mm']:.2f} mm, IoU {m['iou']:.3f}",
                      fontsize=9)
+        if fe is not None and key == "improved":
+            fe_rows_on_profile(ax, fe)
         ax.set_aspect("equal")
         ax.set_xlabel("x (mm)")
         ax.legend(fontsize=6, loc="lower right")
@@ -89,9 +92,10 @@ def plot_squash(target: SquashTarget, shapes: dict[str, SquashShape], mismatch: 
     return fig
 
 
-def plot_calabash(target: Target, record: dict) -> Figure:
+def plot_calabash(target: Target, record: dict, fe: dict | None = None) -> Figure:
     """Target vs the calabash without and with strips, and its design map (``record``: the calabash's
-    figure record, ``R_mm``, ``n_rows``, ``n_phi`` and the profile records of ``first`` and ``improved``)."""
+    figure record, ``R_mm``, ``n_rows``, ``n_phi`` and the profile records of ``first`` and ``improved``);
+    with ``fe``, the column FE before and after the FE-true loop (:func:`kirigami.plots.design.fe_rows_on_profile`)."""
     fig = plt.figure(figsize=(11, 6.4))
     gs = fig.add_gridspec(1, 3, width_ratios=[1.5, 1, 1], wspace=0.35)
     ax = fig.add_subplot(gs[0, 0])
@@ -109,6 +113,8 @@ def plot_calabash(target: Target, record: dict) -> Figure:
     st = p["strip"]
     ax.plot(p["r_mm"][st], p["z_mm"][st], "s", color="C3", ms=4, label="row with strips")
     ax.plot(p["r_mm"][~st], p["z_mm"][~st], "o", color="C1", ms=3)
+    if fe is not None:
+        fe_rows_on_profile(ax, fe)
     profile_axes(ax, R)
     ax.set_title(f"(a) calabash: $n_z$ = {n_rows}, $n_\\varphi$ = {record['n_phi']}, "
                  f"R = {R:.2f} mm", fontsize=10)
@@ -126,6 +132,8 @@ def plot_calabash(target: Target, record: dict) -> Figure:
     for i in np.flatnonzero(st):
         a2.text(p["delta1_over_L"][i], i, f" $2w_e$ = {2 * p['w_e_mm'][i]:.2f} mm", va="center", fontsize=6)
     a1.set_title("(b) design map (red: strips in every 2nd cell)", fontsize=9, loc="left")
+    if fe is not None:
+        fe_rows_on_map(a1, a2, fe["design"])
     return fig
 
 
