@@ -35,7 +35,7 @@ test: $(STAMP)
 	$(PY) -c "import pandas as pd; t = pd.read_csv('$(SMOKE)/tables/cell_strains.csv'); assert t.converged.all(), t; print(t)"
 
 bench: $(STAMP)
-	$(PY) -m benchmarks
+	$(PY) -m benchmarks --write
 
 clean-smoke:
 	rm -rf $(SMOKE)

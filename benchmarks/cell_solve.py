@@ -5,6 +5,10 @@ over the iterations: tangent assembly, the factorisation, the triangular
 solves, the line search's trial gradient (which the next iteration reuses) and
 the gradient that opens the load step.  The floor is the mean numerical
 factorisation of the same run's tangents.
+
+Each repeat is one solve, and its step and its factorisations interleave within it, so the ratio is
+paired per solve: ``newton_step_over_factorisation_stats`` is the median, min and max over the repeats
+of each solve's own ratio (:func:`benchmarks.common.paired_ratios`).
 """
 
 import statistics
@@ -12,7 +16,7 @@ import sys
 
 from kirigami.models import cell
 
-from .common import default_config, record, timed
+from .common import default_config, paired_ratios, record, summary, timed
 
 
 def step_split(rec: dict) -> dict:
@@ -41,8 +45,12 @@ def main(H_over_L: float = 1.0, d1_over_L: float = 0.10, repeats: int = 5) -> di
         recs.append(rec)
     rec = recs[times.index(statistics.median(times))] if repeats % 2 else recs[-1]
     split = step_split(rec)
+    splits = [step_split(r) for r in recs]
+    step_s, factor_s = [x["newton_step_s"] for x in splits], [x["factorisation_s"] for x in splits]
+    ratio = paired_ratios(step_s, factor_s)
     out = {
         "cell_solve_median_s": statistics.median(times),
+        "cell_solve_s": summary(times),
         "cell_solve_times_s": times,
         "cell_solve_cell": [H_over_L, d1_over_L],
         "cell_solve_unknowns": rec["unknowns"],
@@ -51,14 +59,20 @@ def main(H_over_L: float = 1.0, d1_over_L: float = 0.10, repeats: int = 5) -> di
         "cell_solve_setup_s": rec["setup_s"],
         "cell_solve_timing": rec["timing"],
         "cell_solve_linear_solver": rec["linear_solver"],
-        "newton_step_over_factorisation": split.pop("newton_step_over_factorisation"),
-        "newton_step": split,
+        "newton_step_over_factorisation": ratio["median"],
+        "newton_step_over_factorisation_stats": ratio,
+        "newton_step_s": summary(step_s),
+        "factorisation_s": summary(factor_s),
+        "newton_step": {k: v for k, v in split.items() if k != "newton_step_over_factorisation"},
+        "newton_step_how": "newton_step (its split) is the median solve's; the *_stats and *_s figures are over "
+                           "the repeats, the ratio paired per solve",
     }
     print(f"cell solve H/L={H_over_L} delta1/L={d1_over_L}: median {out['cell_solve_median_s']:.2f} s over {repeats} "
           f"({rec['unknowns']} unknowns, {rec['newton_iterations']} Newton iterations in {rec['load_steps']} load steps, "
           f"{rec['linear_solver']}; setup {rec['setup_s']:.2f} s, symbolic analysis {split['analysis_s']:.2f} s)")
-    print(f"one Newton step {split['newton_step_s'] * 1e3:.0f} ms = {out['newton_step_over_factorisation']:.2f} x one "
-          f"factorisation ({split['factorisation_s'] * 1e3:.0f} ms); per step: "
+    print(f"one Newton step {split['newton_step_s'] * 1e3:.0f} ms = {ratio['median']:.2f} "
+          f"[{ratio['min']:.2f}, {ratio['max']:.2f}] x one factorisation ({split['factorisation_s'] * 1e3:.0f} ms), "
+          f"paired per solve, n = {ratio['n']}; per step: "
           + ", ".join(f"{k} {v * 1e3:.0f} ms" for k, v in split["step_split_s"].items()))
     record(out)
     return out

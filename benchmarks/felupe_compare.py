@@ -57,7 +57,7 @@ from kirigami.fem.newton import NewtonSettings, solve_path
 from kirigami.models import cell
 from kirigami.models.sheet import Materials, SheetProblem, affine_kinematics
 
-from .common import default_config, record
+from .common import default_config, paired_ratios, record, summary
 
 RTOL = 1e-8
 
@@ -235,28 +235,42 @@ def compare(sheet_mesh, cfg: dict, stretch) -> dict:
 
 
 def main(H_over_L: float = 1.0, d1_over_L: float = 0.10, stretch=(1.05, 0.0, 1.0), sizes=None,
-         repeats: int = 3) -> dict:
-    """``repeats`` comparisons on the cell's mesh (``sizes``: overrides of ``cfg["mesh"]``, e.g.
-    ``{"size_hinge_mm": 0.1}``); times are medians, each side timed as its ``*_solve`` says
-    (mesh generation excluded).  Records the figures in ``results/benchmarks/benchmarks.json``."""
+         repeats: int = 5, warmup: int = 1) -> dict:
+    """``repeats`` paired comparisons on the cell's mesh (``sizes``: overrides of ``cfg["mesh"]``, e.g.
+    ``{"size_hinge_mm": 0.1}``): ours and FElupe alternate, A B A B ..., in this one process, each side timed
+    as its ``*_solve`` says (mesh generation excluded), after ``warmup`` untimed pairs (the first FElupe
+    solve imports FElupe inside its timer).  The ratio is the median of the pairwise ratios, with its min
+    and max (``felupe_time_ratio_stats``); each side's times as ``{median, min, max, n}``.  Records the
+    figures in the benchmark target (:func:`benchmarks.common.record`)."""
     cfg = default_config()
     cfg["mesh"].update(sizes or {})
     sm = cell.build_mesh(cfg, H_over_L, d1_over_L)
-    runs = [compare(sm, cfg, stretch) for _ in range(repeats)]
+    for _ in range(warmup):
+        compare(sm, cfg, stretch)
+    runs = [compare(sm, cfg, stretch) for _ in range(repeats)]  # each: ours, then FElupe
+    ours, theirs = [r["felupe_our_s"] for r in runs], [r["felupe_s"] for r in runs]
+    ratio = paired_ratios(ours, theirs)
     out = dict(runs[-1])
-    out["felupe_our_s"] = statistics.median(r["felupe_our_s"] for r in runs)
-    out["felupe_s"] = statistics.median(r["felupe_s"] for r in runs)
-    out["felupe_time_ratio"] = out["felupe_our_s"] / out["felupe_s"]
+    out["felupe_our_s"] = statistics.median(ours)
+    out["felupe_s"] = statistics.median(theirs)
+    out["felupe_our_s_stats"] = summary(ours)
+    out["felupe_s_stats"] = summary(theirs)
+    out["felupe_time_ratio"] = ratio["median"]
+    out["felupe_time_ratio_stats"] = ratio
+    out["felupe_time_ratio_how"] = (f"median of {ratio['n']} pairwise ratios ours/FElupe, the two alternating "
+                                    f"in one process after {warmup} untimed pair(s)")
     out["felupe_cell"] = [H_over_L, d1_over_L]
     out["felupe_stretch"] = list(stretch)
     print(f"FElupe check, cell H/L={H_over_L} delta1/L={d1_over_L}, Fbar={list(stretch)}, {out['felupe_unknowns']} unknowns")
     print(f"  energy rel. diff {out['felupe_energy_rel_diff']:.2e} ({out['felupe_energy'][0]:.8g} mJ)")
     print(f"  mean stress rel. diff {out['felupe_stress_rel_diff']:.2e}")
     print(f"  density rel. diff at random F {out['felupe_density_rel_diff']:.2e}")
-    print(f"  ours {out['felupe_our_s']:.3f} s ({out['felupe_our_newton_iterations']} Newton iterations), "
-          f"FElupe {out['felupe_s']:.3f} s ({out['felupe_newton_iterations']}), median of {repeats}, "
+    print(f"  ours {out['felupe_our_s']:.3f} s [{min(ours):.3f}, {max(ours):.3f}] "
+          f"({out['felupe_our_newton_iterations']} Newton iterations), FElupe {out['felupe_s']:.3f} s "
+          f"[{min(theirs):.3f}, {max(theirs):.3f}] ({out['felupe_newton_iterations']}), medians of {repeats}, "
           f"{out['felupe_linear_solver']}")
-    print(f"  time ratio ours/FElupe {out['felupe_time_ratio']:.2f}")
+    print(f"  time ratio ours/FElupe, paired: median {ratio['median']:.2f} [{ratio['min']:.2f}, {ratio['max']:.2f}], "
+          f"n = {ratio['n']}")
     record(out)
     return out
 

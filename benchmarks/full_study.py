@@ -3,8 +3,7 @@
 The clone of this checkout's ``HEAD`` has its ``results/`` removed, so every
 rule runs; ``full_study_s`` is the ``make reproduce`` wall time, and
 ``reproduce_setup_s`` the venv set-up before it.  It takes as long as the study
-(tens of minutes on two cores), so ``python -m benchmarks`` runs it only with
-``--full-study``.
+(tens of minutes on two cores), so ``python -m benchmarks`` runs it only when named: ``study``.
 """
 
 import shutil
@@ -14,7 +13,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from .common import ROOT, record
+from .common import ROOT, record, summary
 
 
 def main(workdir: str | None = None) -> dict:
@@ -29,7 +28,7 @@ def main(workdir: str | None = None) -> dict:
         done = subprocess.run(["make", "reproduce"], cwd=clone, stdout=log, stderr=subprocess.STDOUT)
     t2 = time.perf_counter()
     commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=clone, capture_output=True, text=True).stdout.strip()
-    out = {"full_study_s": t2 - t1, "reproduce_setup_s": t1 - t0, "full_study_ok": done.returncode == 0,
+    out = {"full_study_s": t2 - t1, "full_study_s_stats": summary([t2 - t1]), "reproduce_setup_s": t1 - t0, "full_study_ok": done.returncode == 0,
            "full_study_commit": commit}
     print(f"make reproduce from scratch: {out['full_study_s'] / 60:.1f} min (set-up before it {t1 - t0:.0f} s), "
           f"{'ok' if out['full_study_ok'] else 'FAILED, see ' + str(base / 'reproduce.log')}; clone in {clone}")

@@ -2,15 +2,19 @@
 
 from kirigami.models import ring
 
-from .common import default_config, record, timed
+from .common import default_config, record, summary, timed
 
 
-def main(d1_over_L: float = 0.04) -> dict:
+def main(d1_over_L: float = 0.04, repeats: int = 1) -> dict:
     cfg = default_config()
-    t, rec = timed(ring.solve_ring, cfg, d1_over_L)
-    out = {"ring_solve_s": t, "ring_solve_unknowns": rec["unknowns"], "ring_solve_newton_iterations": rec["newton_iterations"],
+    times = []
+    for _ in range(max(1, repeats)):
+        t, rec = timed(ring.solve_ring, cfg, d1_over_L)
+        times.append(t)
+    t = sorted(times)[(len(times) - 1) // 2]
+    out = {"ring_solve_s": t, "ring_solve_s_stats": summary(times), "ring_solve_unknowns": rec["unknowns"], "ring_solve_newton_iterations": rec["newton_iterations"],
            "ring_solve_delta1_over_L": d1_over_L}
-    print(f"ring solve d={d1_over_L}: {t:.1f} s ({rec['unknowns']} unknowns, {rec['newton_iterations']} Newton iterations)")
+    print(f"ring solve d={d1_over_L}: median {t:.1f} s of {len(times)} ({rec['unknowns']} unknowns, {rec['newton_iterations']} Newton iterations)")
     record(out)
     return out
 

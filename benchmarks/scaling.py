@@ -16,7 +16,7 @@ import numpy as np
 
 from kirigami.models import cell
 
-from .common import default_config, record
+from .common import default_config, record, summary
 
 FACTORS = (1.41, 1.0, 0.71, 0.5)
 
@@ -43,16 +43,27 @@ def _status_mb(key: str) -> float:
     raise KeyError(key)
 
 
-def main(H_over_L: float = 1.0, d1_over_L: float = 0.10, factors=FACTORS) -> dict:
+def _one(ctx, f, H_over_L, d1_over_L) -> dict:
+    q = ctx.Queue()
+    p = ctx.Process(target=_solve, args=(f, H_over_L, d1_over_L, q))
+    p.start()
+    row = q.get()
+    p.join()
+    return row
+
+
+def main(H_over_L: float = 1.0, d1_over_L: float = 0.10, factors=FACTORS, repeats: int = 1) -> dict:
+    """Each mesh solved ``repeats`` times, each in its own process; a row's ``solve_s`` and
+    ``solve_memory_mb`` are the medians (``*_stats``: median, min, max, n), the exponents fitted to them."""
     ctx = mp.get_context("spawn")
     rows = []
     for f in factors:
-        q = ctx.Queue()
-        p = ctx.Process(target=_solve, args=(f, H_over_L, d1_over_L, q))
-        p.start()
-        rows.append(q.get())
-        p.join()
-        r = rows[-1]
+        reps = [_one(ctx, f, H_over_L, d1_over_L) for _ in range(max(1, repeats))]
+        r = dict(reps[0])
+        for key in ("solve_s", "solve_memory_mb"):
+            r[key + "_stats"] = summary(x[key] for x in reps)
+            r[key] = r[key + "_stats"]["median"]
+        rows.append(r)
         print(f"mesh x{f}: {r['unknowns']} unknowns, {r['solve_s']:.2f} s, {r['newton_iterations']} iterations, "
               f"solve memory {r['solve_memory_mb']:.0f} MB (over {r['resident_before_mb']:.0f} MB before)")
     n = np.log([r["unknowns"] for r in rows])

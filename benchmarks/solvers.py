@@ -14,19 +14,19 @@ import scipy.sparse.linalg as spla
 from kirigami.models import cell
 from kirigami.fem import linsolve
 
-from .common import default_config, record
+from .common import default_config, record, summary
 
 
-def _best_of(fn, repeats: int = 3) -> tuple[float, np.ndarray]:
-    best, x = np.inf, None
+def _times(fn, repeats: int = 3) -> tuple[list[float], np.ndarray]:
+    times, x = [], None
     for _ in range(repeats):
         t0 = time.perf_counter()
         x = fn()
-        best = min(best, time.perf_counter() - t0)
-    return best, x
+        times.append(time.perf_counter() - t0)
+    return times, x
 
 
-def main(H_over_L: float = 1.0, d1_over_L: float = 0.10) -> dict:
+def main(H_over_L: float = 1.0, d1_over_L: float = 0.10, repeats: int = 3) -> dict:
     cfg = default_config()
     problem = cell.cell_problem(cfg, cell.build_mesh(cfg, H_over_L, d1_over_L))
     z = problem.z0.copy()
@@ -60,11 +60,13 @@ def main(H_over_L: float = 1.0, d1_over_L: float = 0.10) -> dict:
         cases["pardiso_pypardiso_defaults (factor + solve)"] = pardiso_defaults
     out = {}
     for name, fn in cases.items():
-        t, x = _best_of(fn)
+        times, x = _times(fn, repeats)
         res = float(np.linalg.norm(K @ x - b) / np.linalg.norm(b))
-        out[name] = {"seconds": t, "relative_residual": res}
-        print(f"{name}: {t * 1e3:.0f} ms, relative residual {res:.1e}")
-    record({"linear_solvers": out, "linear_solvers_unknowns": problem.n})
+        out[name] = {"seconds": min(times), **summary(times), "relative_residual": res}
+        print(f"{name}: best {min(times) * 1e3:.0f} ms, median {out[name]['median'] * 1e3:.0f} ms "
+              f"[{min(times) * 1e3:.0f}, {max(times) * 1e3:.0f}], n = {len(times)}, relative residual {res:.1e}")
+    record({"linear_solvers": out, "linear_solvers_unknowns": problem.n,
+            "linear_solvers_how": "seconds: the best of n; median, min, max over the n repeats"})
     return out
 
 

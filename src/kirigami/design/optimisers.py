@@ -135,20 +135,85 @@ def _callback(counter: _Counter):
 SMOOTHING = (1.0, 0.1, 0.01, 1e-3, 1e-4, 0.0)
 
 
+def _lbfgsb_words(res, smoothing: float, f: float, maxiter: int) -> tuple[str, bool]:
+    """scipy's L-BFGS-B status of one smoothing stage in words a user can act on, and whether it failed."""
+    stage = "smoothing 0 (the objective itself)" if smoothing == 0 else f"smoothing {smoothing:g} mm"
+    text = str(res.message).strip().rstrip(":").strip()
+    head = text.split(":")[0].strip()
+    value = f"objective {f:.3g} mm at its end"
+    if not np.isfinite(f):
+        return f"{stage}: FAILED, the objective is not finite ({f}); scipy: {text}", True
+    if head == "CONVERGENCE":
+        why = ("the projected gradient is below gtol 1e-10" if "GRADIENT" in text
+               else "the objective stopped decreasing (relative change below ftol 1e-12)")
+        return f"{stage}: converged, {why}; {value}", False
+    if head == "ABNORMAL":
+        if smoothing == 0:
+            return (f"{stage}: line search stopped at a kink of |.| (the objective is not differentiable there): "
+                    f"expected at the exact objective, not a failure; {value}"), False
+        return (f"{stage}: line search found no further decrease (the forward-difference gradient is at "
+                f"rounding level): the stage ends here, not a failure; {value}"), False
+    if head == "STOP":
+        if "ITERATIONS" in text:
+            return (f"{stage}: not converged, stopped at the iteration limit {maxiter} (raise "
+                    f"designs.optimisers.lbfgsb_maxiter to go on); {value}"), False
+        if "EVALUATIONS" in text:
+            return (f"{stage}: not converged, stopped at scipy's limit of objective evaluations; {value}"), False
+        return f"{stage}: stopped ({text.lower()}); {value}", False
+    return f"{stage}: FAILED, scipy's L-BFGS-B reports {text or 'no status'}; {value}", True
+
+
 def _lbfgsb(counter: _Counter, u0: np.ndarray, maxiter: int, smoothing=SMOOTHING):
     """L-BFGS-B through the smoothing stages, each from the last; returns ``(u, f, message)`` of the
-    best point of any stage on the objective (smoothing 0)."""
+    best point of any stage on the objective (smoothing 0).  The message says, in words, how the kept
+    stage ended (:func:`_lbfgsb_words`), and names any stage that failed."""
     n = u0.size
-    u, best_u, best_f, msg = u0, u0, counter(u0), "start"
+    f0 = counter(u0)
+    u, best_u, best_f = u0, u0, f0
+    msg = f"no stage improved on the start: kept the start point (objective {float(f0):.3g} mm)"
+    failed = []
     for s in smoothing:
         res = minimize(counter.value_and_grad, u, args=(s,), jac=True, method="L-BFGS-B",
                        bounds=[(0.0, 1.0)] * n, callback=_callback(counter),
                        options={"maxiter": int(maxiter), "ftol": 1e-12, "gtol": 1e-10})
         u = np.clip(res.x, 0.0, 1.0)
         f = counter(u)
+        words, bad = _lbfgsb_words(res, s, float(f), maxiter)
+        log.debug("%s: L-BFGS-B stage %s", counter.name, words)
+        if bad:
+            failed.append(words)
         if f <= best_f:
-            best_u, best_f, msg = u, f, f"smoothing {s:g} mm: {res.message}"
+            best_u, best_f, msg = u, f, words
+    if not np.isfinite(best_f):
+        msg = f"FAILED: no finite objective at any stage or the start; {msg}"
+    if failed:
+        msg += "; " + "; ".join(failed)
     return best_u, float(best_f), msg
+
+
+def _nelder_mead_words(res, settings: OptimiserSettings) -> str:
+    text = str(res.message)
+    if not np.isfinite(res.fun):
+        return f"FAILED: the objective is not finite ({res.fun}); scipy: {text}"
+    if res.success:
+        return "converged: the simplex is within xatol 1e-8 and fatol 1e-10"
+    if "iterations" in text:
+        return (f"not converged, stopped at the iteration limit {int(settings.nelder_mead_maxiter)} "
+                "(raise designs.optimisers.nelder_mead_maxiter to go on)")
+    if "function evaluations" in text:
+        return (f"not converged, stopped at the evaluation limit {4 * int(settings.nelder_mead_maxiter)} "
+                "(4 x designs.optimisers.nelder_mead_maxiter)")
+    return f"stopped: {text}"
+
+
+def _de_words(res, settings: OptimiserSettings) -> str:
+    text = str(res.message)
+    if res.success:
+        return "the population converged"
+    if "iterations" in text:
+        return (f"ran its {int(settings.de_maxiter)} generations (designs.optimisers.de_maxiter) without the "
+                "population converging; the polish finishes it")
+    return f"stopped: {text}"
 
 
 def run_nelder_mead(problem: Problem, settings: OptimiserSettings) -> Run:
@@ -160,7 +225,7 @@ def run_nelder_mead(problem: Problem, settings: OptimiserSettings) -> Run:
                    options={"maxiter": int(settings.nelder_mead_maxiter),
                             "maxfev": 4 * int(settings.nelder_mead_maxiter), "xatol": 1e-8, "fatol": 1e-10})
     return Run("nelder-mead", np.clip(res.x, 0, 1), float(problem.objective(res.x)), c.evaluations, c.iterations,
-               time.perf_counter() - t0, str(res.message))
+               time.perf_counter() - t0, _nelder_mead_words(res, settings))
 
 
 def run_lbfgsb_multistart(problem: Problem, settings: OptimiserSettings) -> Run:
@@ -195,7 +260,7 @@ def run_differential_evolution(problem: Problem, settings: OptimiserSettings) ->
         callback=_callback(c))
     u, f, msg = _lbfgsb(c, np.clip(res.x, 0, 1), settings.lbfgsb_maxiter, POLISH_SMOOTHING)
     return Run("differential-evolution", u, f, c.evaluations, c.iterations, time.perf_counter() - t0,
-               f"{res.message}; polish: {msg}")
+               f"{_de_words(res, settings)}; polish: {msg}")
 
 
 def refine(problem: Problem, u0: np.ndarray, settings: OptimiserSettings | dict | None = None,
@@ -233,8 +298,12 @@ def optimise(problem: Problem, settings: OptimiserSettings | dict | None = None)
         log.info("%s: %d variables, %s design of %d rows", name, problem.n_var, problem.kind, problem.n_rows)
         with threadpool_limits(limits=1, user_api="blas"):
             run = RUNNERS[name](problem, s)
-        log.info("%s: objective %.6g mm, %d evaluations, %d iterations, %.2f s (%s)", name, run.objective,
-                 run.evaluations, run.iterations, run.wall_time_s, run.message)
+        if np.isfinite(run.objective):
+            log.info("%s: objective %.6g mm, %d evaluations, %d iterations, %.2f s (%s)", name, run.objective,
+                     run.evaluations, run.iterations, run.wall_time_s, run.message)
+        else:
+            log.warning("%s: FAILED, no finite objective after %d evaluations, %.2f s (%s)", name,
+                        run.evaluations, run.wall_time_s, run.message)
         runs[name] = run
     return runs
 
