@@ -1,12 +1,19 @@
-# make reproduce : set up .venv and run the whole study (snakemake -c2)
+# make reproduce : set up .venv, recompute the whole study from scratch (snakemake -c2 --forceall) and
+#                  compare it with the committed results (results/reproduction.json; exit 1 if not reproduced)
 # make test      : set up .venv and run the tests, a dry run and a smoke run of the workflow
 # make bench     : the benchmarks (on demand; figures to results/benchmarks/)
 VENV    := .venv
 PY      := $(VENV)/bin/python
 STAMP   := $(VENV)/.installed
 SMOKE   := smoke_out
+# A fresh checkout's files all get the checkout time, so Snakemake would see some committed results as
+# older than their inputs, and it has no record of the params and code that made them.  `make setup`
+# declares the committed results current once, on a clean checkout that has no Snakemake records yet:
+# `snakemake --touch --forceall` marks every output up to date in the DAG's order and records its
+# params, code and inputs (about 20 s; nothing is recomputed).  `make reproduce` then checks that claim.
+STATE   := .snakemake/kirigami-known-state
 
-.PHONY: setup reproduce test bench clean-smoke
+.PHONY: setup state reproduce test bench clean-smoke
 
 # constraints.txt pins every package at the version the project is tested with (Linux x86_64,
 # Python 3.11); `make setup` installs through it.  After a deliberate upgrade inside .venv,
@@ -17,17 +24,34 @@ $(STAMP): pyproject.toml constraints.txt
 	$(PY) -m pip install -q -c constraints.txt -e ".[test,bench,cluster]"
 	touch $(STAMP)
 
-setup: $(STAMP)
+setup: $(STAMP) $(STATE)
+
+state: $(STATE)
+
+$(STATE): | $(STAMP)
+	@if [ -d .snakemake/metadata ] && [ -n "$$(ls -A .snakemake/metadata)" ]; then \
+	  echo "make setup: Snakemake records exist here already; the results' state is left as it is"; \
+	elif [ -n "$$(git status --porcelain --untracked-files=no -- . 2>/dev/null)" ]; then \
+	  echo "make setup: tracked files are modified; not marking the committed results current (snakemake decides)"; \
+	  exit 0; \
+	else \
+	  echo "make setup: marking the committed results current (snakemake --touch --forceall; nothing recomputed)"; \
+	  $(VENV)/bin/snakemake --touch --forceall -c1 -q > /dev/null; \
+	fi
+	@mkdir -p .snakemake && touch $(STATE)
 
 .PHONY: constraints
 constraints:
 	$(PY) -m pip freeze --exclude-editable | LC_ALL=C sort > constraints.txt.new
 	mv constraints.txt.new constraints.txt
 
+# From scratch: every FE solve, design and figure is recomputed (--forceall), then compared with the
+# committed results (git HEAD) within the config's `reproduction` tolerances.
 reproduce: $(STAMP)
-	$(VENV)/bin/snakemake -c2
+	$(VENV)/bin/snakemake -c2 --forceall
+	$(PY) -m kirigami.pipeline.reproduction --reference HEAD --out results/reproduction.json
 
-test: $(STAMP)
+test: $(STAMP) $(STATE)
 	$(VENV)/bin/pytest -q -n 2
 	$(VENV)/bin/snakemake -n -q
 	rm -rf $(SMOKE)

@@ -117,6 +117,11 @@ designs:                    # inverse design (Eqs. 1-6): rules design (one per n
     methods: [lbfgsb-multistart]
     lbfgsb_starts: 3
 
+targets:                    # how a design's target is read (inputs/targets.py TargetSettings; docs/model.md)
+  tolerance_mm: 0.05        # Douglas-Peucker tolerance of a dense CSV, a drawing (.svg) or a smoothed target
+  exact_up_to_points: 500   # a CSV of at most this many points is used as written (the study's: 57 to 135)
+  smooth_mm: 0.0            # Gaussian smoothing width (sigma) of a digitised target's jitter; 0: none
+
 balloons:                   # Fig. 1e-g: 20 x 8 balloons predicted from the tables (rule balloon), no optimisation
   rows: 20                  # rows n_z; cells around and H/L are the ring's (ring.n_cells, ring.H_over_L)
   delta1_over_L: 0.03       # every soft cell; stiff cells take ring.stiff_delta1_over_L
@@ -178,3 +183,16 @@ fe_loop:                    # FE-true designs (rule fe_loop): correct each check
   min_improvement: 0.05     # stop when the rms falls by less than 5 %
   relaxation: 1.0           # fraction of each new correction taken
   goals: {squash: [2.0, 1.0], calabash: [2.0, 1.0]}  # per design, [max, rms] (mm) replacing the two goals above
+
+reproduction:               # make reproduce: a recomputed value reproduces the committed one when |a - b| <= atol + rtol |b|
+  rtol: 1.0e-6
+  atol: 1.0e-9
+
+export:                     # fabrication files of every design (rule export; kirigami export): DXF, 1:1 PDF, STL/PLY
+  kerf_mm: 0.0              # cutter kerf: each closed cut offset inwards by half of it (0: as drawn)
+  seam_overlap_mm: 0.0      # glue flap beyond the seam x = W, with the slits of the band it covers (0: none)
+  end_margin_mm: 10.0       # plain strips below and above the cell grid for bonding the caps (no cell changes)
+  labels: true              # name, n_phi, R, sheet size, row numbers (layer LABELS / labels)
+  stroke_mm: 0.0254         # SVG stroke (hairline = 0.001 in)
+  paper: a4                 # PDF pages: a4 | letter (tiled at 1:1)
+  bed_mm: null              # [width, height] of the cutter's bed to check against, or null

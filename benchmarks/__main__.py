@@ -22,6 +22,9 @@ BENCHMARKS = {
     "ring": ("ring_solve", "one ring solve (8 cells)", "repeats", True),
     "column": ("column", "the jar's column solve (minutes)", "repeats", False),
     "study": ("full_study", "the whole study from scratch on a fresh clone (tens of minutes)", None, False),
+    "dense_target": ("dense_target", "design time of a 200,000-point target against its 50-point version", "repeats", True),
+    "overhead": ("job_overhead", "a workflow job's start and imports outside its work; the workflow parse", "repeats",
+                 True),
     "fe_loop": ("fe_loop", "the FE-true loop's cost per design, collected from results/designs", None, True),
 }
 DEFAULT = [k for k, v in BENCHMARKS.items() if v[3]]

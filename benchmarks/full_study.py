@@ -1,17 +1,23 @@
-"""The whole study from scratch on a fresh clone: ``make setup``, then ``make reproduce`` (``snakemake -c2``).
+"""The whole study from scratch on a fresh clone: ``make setup``, then ``make reproduce``.
 
-The clone of this checkout's ``HEAD`` has its ``results/`` removed, so every
-rule runs; ``full_study_s`` is the ``make reproduce`` wall time, and
-``reproduce_setup_s`` the venv set-up before it.  It takes as long as the study
-(tens of minutes on two cores), so ``python -m benchmarks`` runs it only when named: ``study``.
+``make reproduce`` reruns every job of the clone of this checkout's ``HEAD`` (``snakemake -c2
+--forceall``) and compares what it computed with the committed results (``results/reproduction.json``).
+``full_study_s`` is the ``make reproduce`` wall time (the comparison included, about a second),
+``reproduce_setup_s`` the set-up before it, ``study_job_minutes`` the sum of every job's own wall time
+(``results/benchmarks/**/*.tsv``), ``full_study_reproduced`` the report's verdict.  The report is copied
+to this checkout's ``results/reproduction.json``: the proof that the committed results reproduce.  It
+takes as long as the study, so ``python -m benchmarks`` runs it only when named: ``study``.
 """
 
+import json
 import shutil
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+import pandas as pd
 
 from .common import ROOT, record, summary
 
@@ -20,7 +26,6 @@ def main(workdir: str | None = None) -> dict:
     base = Path(workdir or tempfile.mkdtemp(prefix="kirigami-fresh-"))
     clone = base / "clone"
     subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
-    shutil.rmtree(clone / "results")
     t0 = time.perf_counter()
     subprocess.run(["make", "setup"], cwd=clone, check=True, stdout=subprocess.DEVNULL)
     t1 = time.perf_counter()
@@ -28,8 +33,16 @@ def main(workdir: str | None = None) -> dict:
         done = subprocess.run(["make", "reproduce"], cwd=clone, stdout=log, stderr=subprocess.STDOUT)
     t2 = time.perf_counter()
     commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=clone, capture_output=True, text=True).stdout.strip()
-    out = {"full_study_s": t2 - t1, "full_study_s_stats": summary([t2 - t1]), "reproduce_setup_s": t1 - t0, "full_study_ok": done.returncode == 0,
-           "full_study_commit": commit}
+    report = clone / "results" / "reproduction.json"
+    verdict = json.loads(report.read_text())["verdict"] if report.is_file() else None
+    if report.is_file():
+        shutil.copy2(report, ROOT / "results" / "reproduction.json")
+    job_s = sum(float(pd.read_csv(f, sep="\t")["s"].iloc[-1]) for f in (clone / "results" / "benchmarks").rglob("*.tsv"))
+    out = {"full_study_s": t2 - t1, "full_study_s_stats": summary([t2 - t1]), "reproduce_setup_s": t1 - t0,
+           "full_study_ok": done.returncode == 0, "full_study_commit": commit, "full_study_reproduced": verdict,
+           "study_job_minutes": job_s / 60,
+           "full_study_how": "fresh clone of HEAD, make setup, then make reproduce (snakemake -c2 --forceall and the "
+                             "comparison with the committed results); the steps of benchmarks/full_study.py"}
     print(f"make reproduce from scratch: {out['full_study_s'] / 60:.1f} min (set-up before it {t1 - t0:.0f} s), "
           f"{'ok' if out['full_study_ok'] else 'FAILED, see ' + str(base / 'reproduce.log')}; clone in {clone}")
     record(out)

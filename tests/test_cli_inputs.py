@@ -15,31 +15,12 @@ import pandas as pd
 import pytest
 import yaml
 
-from design_tables import fast_config, write_cell_table, write_ring_table
 from kirigami import cli
 
 ROOT = Path(__file__).resolve().parents[1]
 JAR = ROOT / "resources" / "targets" / "jar.csv"
 HOOK = ROOT / "resources" / "targets" / "hook.csv"
 L = 12.0
-
-
-@pytest.fixture(scope="module")
-def tables(tmp_path_factory):
-    d = tmp_path_factory.mktemp("cli_tables")
-    return write_cell_table(d / "cell_strains.csv"), write_ring_table(d / "ring.csv")
-
-
-@pytest.fixture(scope="module")
-def config_file(tmp_path_factory):
-    d = tmp_path_factory.mktemp("cli_cfg")
-    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
-    cfg["designs"]["optimisers"].update(fast_config()["designs"]["optimisers"])
-    cfg["designs"]["optimisers"].update({"lbfgsb_starts": 1, "lbfgsb_maxiter": 60})
-    cfg["out_dir"] = str(d / "results")
-    p = d / "config.yaml"
-    p.write_text(yaml.safe_dump(cfg))
-    return p
 
 
 def run(capsys, tmp_path, config_file, tables, *, target=JAR, kind="axisymmetric", rows="3", n_phi="25", extra=()):

@@ -12,7 +12,6 @@ from __future__ import annotations
 import json
 import os
 import re
-import shutil
 import signal
 import subprocess
 import sys
@@ -20,25 +19,19 @@ import time
 from pathlib import Path
 
 import pytest
-import yaml
 
-ROOT = Path(__file__).resolve().parents[1]
+from conftest import copy_workflow
+
 SNAKEMAKE = [sys.executable, "-m", "snakemake"]
 POINTS = [0.02, 0.04, 0.06]  # the softer cells: a solve of a second or more, to land the signal in
 TARGETS = [f"out/cells/cell_H0.500_d{d:.3f}.json" for d in POINTS]
 
 
-def copy_workflow(dest: Path) -> None:
-    for name in ("Snakefile", "config.yaml"):
-        shutil.copy2(ROOT / name, dest / name)
-    for name in ("workflow", "resources"):
-        shutil.copytree(ROOT / name, dest / name, ignore=shutil.ignore_patterns("__pycache__", ".*"))
-    tiny = {
-        "out_dir": "out",
-        "mesh": {"order": 1, "size_slit_mm": 0.3, "size_panel_mm": 4.0, "size_hinge_mm": 0.3},
-        "cell_grid": {"H_over_L": [0.5], "delta1_over_L": POINTS, "fields_for": []},
-    }
-    (dest / "tiny.yaml").write_text(yaml.safe_dump(tiny))
+TINY = {
+    "out_dir": "out",
+    "mesh": {"order": 1, "size_slit_mm": 0.3, "size_panel_mm": 4.0, "size_hinge_mm": 0.3},
+    "cell_grid": {"H_over_L": [0.5], "delta1_over_L": POINTS, "fields_for": []},
+}
 
 
 def snakemake(cwd: Path, log: Path, *extra: str, **kw) -> subprocess.Popen:
@@ -86,7 +79,7 @@ def leftovers(out: Path) -> list[str]:
 
 
 def test_interrupted_sweep_resumes_without_recomputing_or_partial_files(tmp_path):
-    copy_workflow(tmp_path)
+    copy_workflow(tmp_path, TINY)
     cells = tmp_path / "out" / "cells"
     log1, log2 = tmp_path / "run1.log", tmp_path / "run2.log"
     proc = snakemake(tmp_path, log1, start_new_session=True)  # its own process group: the signal reaches its jobs

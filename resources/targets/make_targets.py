@@ -1,4 +1,6 @@
-"""Make the design targets jar.csv, hook.csv, squash.csv, calabash.csv (deterministic; run from anywhere).
+"""Make the design targets jar.csv, hook.csv, squash.csv, calabash.csv and the examples of targets from real
+sources, vase.svg (a drawn outline) and bottle_scan.csv (a dense digitised profile) (deterministic; run from
+anywhere).
 
     python resources/targets/make_targets.py [OUT_DIR]     # default: this folder
 
@@ -28,7 +30,7 @@ JAR_KNOTS = [(0.0, 1.12), (20.0, 1.22), (50.0, 1.36), (75.0, 1.32), (98.0, 1.12)
 JAR_POINTS = 57                           # every 2.5 mm
 
 # --- hook: 8 cells around, 50 rows of H = 6 mm ---------------------------------------------------
-HOOK_STRAIGHT = 60.0                      # straight shank, mm
+HOOK_STRAIGHT = 85.0                      # straight shank, mm (50 rows laid along the hook reach 349-375 mm)
 HOOK_RADIUS = 105.0                       # radius of the curl, mm
 HOOK_TURN = 5 * math.pi / 6                # the curl turns by 150 degrees (a J hook)
 HOOK_STEP = 2.5                           # spacing of the points along the path, mm
@@ -55,6 +57,18 @@ N_Z_CALABASH = 20
 CALABASH_KNOTS = [(0.0, 1.40), (22.0, 1.78), (48.0, 1.90), (76.0, 1.62), (102.0, 1.15), (120.0, 1.18),
                   (146.0, 1.55), (166.0, 1.52), (186.0, 1.25), (200.0, 1.10)]
 CALABASH_POINTS = 81                      # every 2.5 mm
+
+# --- vase.svg: a drawn half silhouette (as Inkscape writes it: relative Beziers and an arc), 25 cells around ------
+#   in mm (1 user unit = 1 mm); the axis is the dashed vertical line at x = VASE_AXIS, the base at y = VASE_BASE
+VASE_AXIS, VASE_BASE = 20.0, 180.0
+VASE_SIDE = ("m 75,180 c 6,-15 8,-35 8,-45 s -12,-45 -12,-65 c 0,-15 4,-30 6,-36 a 30,30 0 0 1 2,-4")
+
+# --- bottle_scan.csv: a dense digitised profile with a scan's jitter, 25 cells around -----------------------------
+SCAN_HEIGHT = 150.0                       # mm
+SCAN_STEP = 0.02                          # a point every 0.02 mm: 7501 points
+SCAN_R0, SCAN_AMPLITUDE, SCAN_WAVE = 57.0, 5.0, 20.0   # r = 57 + 5 sin(z / 20) mm
+#   jitter: two fast incommensurate waves (deterministic, no random numbers), up to 0.03 mm
+SCAN_JITTER = [(0.018, 7.31, 0.0), (0.012, 19.77, 1.3)]  # (amplitude mm, wavenumber 1/mm, phase)
 
 
 def _smoothstep(t):
@@ -103,6 +117,31 @@ def hook() -> np.ndarray:
     return np.vstack([shank, curl])
 
 
+def bottle_scan() -> np.ndarray:
+    """``(r, z)`` of the digitised bottle: the smooth profile plus the jitter, the base and top exact."""
+    z = np.linspace(0.0, SCAN_HEIGHT, round(SCAN_HEIGHT / SCAN_STEP) + 1)
+    jitter = sum(a * np.sin(k * z + p) for a, k, p in SCAN_JITTER)
+    jitter[[0, -1]] = 0.0
+    return np.column_stack([SCAN_R0 + SCAN_AMPLITUDE * np.sin(z / SCAN_WAVE) + jitter, z])
+
+
+def vase_svg() -> str:
+    """The drawing of the vase: a dashed axis and one half of the silhouette, in mm."""
+    return "\n".join([
+        '<?xml version="1.0" encoding="UTF-8"?>',
+        "<!-- Target of the vase (axisymmetric, Eq. 1), drawn: one half of the silhouette. Made by make_targets.py",
+        "     in this folder. 1 user unit = 1 mm (width 120mm over the viewBox's 120); the dashed vertical line",
+        f"     is the axis (x = {VASE_AXIS:g}); the base is the outline's lowest point (y = {VASE_BASE:g}). The side is",
+        "     written as Inkscape does: relative commands, cubic Beziers (c, s) and an arc (a). r from 51 to 63 mm,",
+        "     height 150 mm: n_phi = 25 (R = 47.75 mm), 10 rows. -->",
+        '<svg xmlns="http://www.w3.org/2000/svg" width="120mm" height="200mm" viewBox="0 0 120 200">',
+        f'  <path id="axis" d="M {VASE_AXIS:g},{VASE_BASE + 15:g} V 15" style="fill:none;stroke:#888;stroke-dasharray:4,2"/>',
+        '  <g id="layer1" transform="translate(0,0)">',
+        f'    <path id="vase" d="{VASE_SIDE}" style="fill:none;stroke:#000;stroke-width:0.5"/>',
+        "  </g>",
+        "</svg>", ""])
+
+
 def write(path: Path, cols: str, pts: np.ndarray, note: list[str]) -> None:
     lines = [f"# {s}" for s in note] + [cols] + [f"{a:.4f},{b:.4f}" for a, b in pts]
     path.write_text("\n".join(lines) + "\n")
@@ -148,4 +187,14 @@ if __name__ == "__main__":
         f"R = {R16:.4f} mm; n_phi = {N_PHI_SQUASH} cells around, n_z = {N_Z_CALABASH} rows (P = 10 kPa).",
         f"Two bulbs ({c[:, 0].max() / R16:.2f} R and 1.55 R, both beyond the kirigami's ~1.45 R) and a waist "
         f"(1.15 R); height {c[-1, 1]:g} mm."])
-    print(f"jar: {len(j)} points, height {j[-1, 1]:g} mm; hook: {len(h)} points, length {length:.2f} mm")
+    (out / "vase.svg").write_text(vase_svg())
+    b = bottle_scan()
+    write(out / "bottle_scan.csv", "r,z", b, [
+        "Target profile of a bottle as a digitiser or scanner writes it (axisymmetric, Eq. 1), mm. Made by",
+        f"make_targets.py in this folder: r = {SCAN_R0:g} + {SCAN_AMPLITUDE:g} sin(z / {SCAN_WAVE:g}), a point every "
+        f"{SCAN_STEP:g} mm ({len(b)} points),",
+        f"plus a scan's jitter sum a sin(k z + p), (a mm, k 1/mm, p) = {SCAN_JITTER} (0 at base and top).",
+        f"Height {SCAN_HEIGHT:g} mm, r/R in [{b[:, 0].min() / R:.3f}, {b[:, 0].max() / R:.3f}] at n_phi = {N_PHI_JAR} "
+        "(R = 47.75 mm); 10 rows. Read, it is simplified to targets.tolerance_mm (summary.json: target.preparation)."])
+    print(f"jar: {len(j)} points, height {j[-1, 1]:g} mm; hook: {len(h)} points, length {length:.2f} mm; "
+          f"bottle_scan: {len(b)} points")

@@ -1,8 +1,15 @@
 """Kirigami-inspired inflatables (Jin et al., Adv. Mater. 2020): the study's models and its design tool.
 
-The public API is what a notebook needs to design a balloon from a target and cut it::
+The public API is what a notebook needs to design a balloon from a target and cut it.  In one call::
 
     import kirigami as kg
+    balloon = kg.design_balloon("my_profile.csv")       # kind, rows, cells around and tables chosen for you
+    balloon.table, balloon.shape                        # the rows; the predicted shape (pyvista)
+    balloon.write_cut_file("sheet.svg"); balloon.save("my_design")
+    balloon                                             # a notebook shows the design figure
+
+or step by step::
+
 
     cfg = kg.load_config("config.yaml")
     target = kg.load_target("my_profile.csv", "axisymmetric")          # columns r, z (mm)
@@ -21,12 +28,14 @@ import importlib
 
 #: public name -> the module that defines it
 _API = {
+    "BalloonDesign": "kirigami.pipeline.balloon",
     "CellTable": "kirigami.inputs.tables",
     "Design": "kirigami.design.designs",
     "DesignSpec": "kirigami.design.settings",
     "RingTable": "kirigami.inputs.tables",
     "Target": "kirigami.inputs.targets",
     "build_design": "kirigami.design.designs",
+    "design_balloon": "kirigami.pipeline.balloon",
     "load_cell_table": "kirigami.inputs.tables",
     "load_config": "kirigami.inputs.config",
     "load_ring_table": "kirigami.inputs.tables",

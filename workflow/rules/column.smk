@@ -57,8 +57,8 @@ rule fe_loop:
     params:
         n_phi=lambda wc: COLUMN_SPECS[wc.name]["n_phi"],
         rows=lambda wc: config["column"]["row_ranges"].get(wc.name),
-        cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "column", "fe_loop",
-                    "removal", "designs"),
+        cfg=lambda wc: {**section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "column",
+                                  "fe_loop"), **designs_section(), **removal_section(wc.name)},
     threads: 1
     resources:
         mem_mb=7000,

@@ -24,10 +24,24 @@ ALL_TARGETS = []
 
 def section(*keys):
     """A plain copy of config sections, used as params so a change reruns the rule."""
-    return {k: kconfig.as_plain(config[k]) for k in keys}
+    return {k: kconfig.as_plain(config[k]) for k in keys if k in config}
 
 
 DESIGNS = [k for k in config["designs"] if k not in ("optimisers", "resolution")]
+REMOVAL_DESIGNS = ("squash", "calabash")
+
+
+def designs_section(*names):
+    """The ``designs`` section cut to its ``optimisers`` and the entries ``names``: a change to one design's
+    settings replans that design's rules, not every design's."""
+    keep = ("optimisers", *names)
+    return {"designs": {k: kconfig.as_plain(v) for k, v in config["designs"].items() if k in keep}}
+
+
+def removal_section(name=None):
+    """The ``removal`` section without the other removal designs' subsections (``squash``, ``calabash``)."""
+    return {"removal": {k: kconfig.as_plain(v) for k, v in config["removal"].items()
+                        if k not in REMOVAL_DESIGNS or k == name}}
 
 
 def design_inputs(wildcards):

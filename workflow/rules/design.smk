@@ -18,7 +18,7 @@ rule design:
         f"{OUT}/benchmarks/design/{{name}}.tsv"
     params:
         spec=lambda wc: kconfig.as_plain(config["designs"][wc.name]),
-        cfg=section("geometry", "load", "ring", "designs"),
+        cfg={**section("geometry", "load", "ring", "targets"), **designs_section()},
     resources:
         mem_mb=1000,
         runtime=60,
@@ -64,7 +64,8 @@ rule jar_resolution:
     benchmark:
         f"{OUT}/benchmarks/jar_resolution.tsv"
     params:
-        cfg=section("geometry", "load", "ring", "designs"),
+        cfg={**section("geometry", "load", "ring", "targets"),
+             **designs_section("resolution", config["designs"]["resolution"]["design"])},
     resources:
         mem_mb=1000,
         runtime=120,

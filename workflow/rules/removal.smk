@@ -34,7 +34,7 @@ rule squash:
     benchmark:
         f"{OUT}/benchmarks/removal/squash.tsv"
     params:
-        cfg=section("geometry", "load", "ring", "elastomer", "designs", "removal"),
+        cfg={**section("geometry", "load", "ring", "elastomer"), **designs_section(), **removal_section("squash")},
     resources:
         mem_mb=1000,
         runtime=30,
@@ -84,7 +84,7 @@ rule calabash:
     benchmark:
         f"{OUT}/benchmarks/removal/calabash.tsv"
     params:
-        cfg=section("geometry", "load", "elastomer", "designs", "removal"),
+        cfg={**section("geometry", "load", "elastomer"), **designs_section(), **removal_section("calabash")},
     resources:
         mem_mb=1000,
         runtime=30,
@@ -127,7 +127,7 @@ rule supercell_point:
     benchmark:
         f"{OUT}/benchmarks/supercell/H{{H}}_d{{d}}_{{case}}.tsv"
     params:
-        cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "removal"),
+        cfg={**section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver"), **removal_section()},
     resources:
         mem_mb=1500,
         runtime=10,
@@ -147,7 +147,7 @@ rule supercell_table:
     benchmark:
         f"{OUT}/benchmarks/supercell_table.tsv"
     params:
-        cfg=section("geometry", "load", "elastomer", "removal"),
+        cfg={**section("geometry", "load", "elastomer"), **removal_section()},
     resources:
         mem_mb=500,
         runtime=5,

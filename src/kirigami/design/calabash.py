@@ -46,15 +46,16 @@ class CalabashDesigns:
         return bulb_frame(self.first.prediction, "body")
 
 
-def design_calabash(cfg: dict, target: Target, cells: CellTable, strip_table: StripTable | None = None) -> CalabashDesigns:
+def design_calabash(cfg: dict, target: Target, cells: CellTable, strip_table: StripTable | None = None,
+                    name: str = "calabash") -> CalabashDesigns:
     """Eq. 1 without removal, then with strips in the rows the kirigami cannot reach alone (their strains Eq. 8's,
-    or with ``strip_table``, ``removal.strip_model: supercell``, the supercell FE's)."""
+    or with ``strip_table``, ``removal.strip_model: supercell``, the supercell FE's); ``name`` names the designs."""
     spec = cfg["removal"]["calabash"]
     n_rows, n_phi = spec["rows"], spec["n_phi"]
     geometry, removal = Geometry.from_config(cfg["geometry"]), RemovalSettings.from_config(cfg["removal"])
     R = n_phi * geometry.L_mm / (2 * np.pi)
     settings = OptimiserSettings.from_config(cfg.get("designs", {}).get("optimisers", {}), removal.optimisers)
-    first, improved, history = strip_design("calabash", target, cells, n_rows, n_phi, geometry, removal,
+    first, improved, history = strip_design(name, target, cells, n_rows, n_phi, geometry, removal,
                                             strip_hoop(cfg, R), settings, strip_table=strip_table)
     return CalabashDesigns(target, first, improved, history, R, n_phi)
 
@@ -95,7 +96,7 @@ def calabash_summary(d: CalabashDesigns, cfg: dict, paths: dict[str, str], cut: 
     target_path = paths["target"]
     p = d.improved.prediction
     R, target = d.R, d.target
-    return {"name": "calabash", "kind": "axisymmetric + strips", "n_rows": d.improved.problem.n_rows,
+    return {"name": d.improved.name, "kind": "axisymmetric + strips", "n_rows": d.improved.problem.n_rows,
             "n_phi": d.n_phi, "R_mm": R, "P_kPa": cfg["load"]["Pbar_N_per_mm"] / R / KPA,
             "target": {"path": str(target_path), "sha256": file_digest(target_path), "height_mm": target.height,
                        "r_max_over_R": float(target.points[:, 0].max() / R)},

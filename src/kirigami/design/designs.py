@@ -4,7 +4,8 @@
 :class:`~kirigami.design.problems.PathProblem` (Eq. 4) for a :class:`~kirigami.design.settings.DesignSpec`
 and runs the optimisers of its settings; an axisymmetric design is then regularised
 (:func:`kirigami.design.smoothness.regularise`: the smoothest rows within ``smoothness_tolerance_mm`` of the
-best optimum).  :class:`Design` gives the kept rows (Tables S1-S4) and the flat sheet to cut.  Nothing is written here (:mod:`kirigami.pipeline.design` writes).
+best optimum), a path design straightened (:func:`kirigami.design.turning.straighten`: the least total
+variation of its turnings within the same tolerance).  :class:`Design` gives the kept rows (Tables S1-S4) and the flat sheet to cut.  Nothing is written here (:mod:`kirigami.pipeline.design` writes).
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from kirigami.design.optimisers import Run, best_run, optimise
 from kirigami.design.problems import AxisymmetricProblem, DesignError, PathProblem, Problem
 from kirigami.design.settings import DesignSpec
 from kirigami.design.smoothness import regularise
+from kirigami.design.turning import straighten
 from kirigami.inputs.sections import Geometry
 from kirigami.geometry.sheet import Sheet
 from kirigami.inputs.tables import CellTable, RingTable
@@ -72,6 +74,7 @@ class Design:
         else:
             ring = self.problem.ring
             cols = {"index": np.arange(n), "H_mm": np.full(n, self.problem.H), "H_over_L": np.full(n, ring.H_over_L),
+                    "row": np.where(p["straight"], "uniform", "ring"),
                     "delta1_over_L": p["delta1_over_L"], "phi_rad": p["phi_rad"],
                     "stiff_column": self.stiff_columns(), "beta_rad": p["beta_rad"], "eps_z": p["eps_z"],
                     "h_mm": p["h_mm"], "theta_rad": p["theta_rad"], "x_mm": p["x_mm"], "z_mm": p["z_mm"]}
@@ -80,11 +83,13 @@ class Design:
         return pd.DataFrame(cols)
 
     def stiff_columns(self) -> np.ndarray:
-        """Column of each row's stiff cell: 0 for ``phi = 0``, ``n_phi // 2`` for ``phi = pi``."""
-        return np.where(self.prediction["phi_rad"] > 0, self.problem.n_phi // 2, 0)
+        """Column of each row's stiff cell: 0 for ``phi = 0``, ``n_phi // 2`` for ``phi = pi``, -1 for a uniform
+        (straight) row, which has none."""
+        return self.prediction["stiff_column"]
 
     def sheet(self, geometry: Geometry, stiff_delta1_over_L: float | None = None) -> Sheet:
-        """The flat kirigami sheet: ``n_phi`` cells around, each row its ``H`` and ``delta1``."""
+        """The flat kirigami sheet: ``n_phi`` cells around, each row its ``H`` and ``delta1`` (a path design's
+        ring rows their stiff cell at ``stiff_delta1_over_L``; its uniform rows every cell at their ``delta1``)."""
         L = geometry.L_mm
         p = self.prediction
         n, m = self.problem.n_rows, self.problem.n_phi
@@ -93,7 +98,8 @@ class Design:
             H = p["H_mm"]
         else:
             H = np.full(n, self.problem.H)
-            d1[np.arange(n), self.stiff_columns()] = stiff_delta1_over_L * L
+            ring_rows = np.flatnonzero(self.stiff_columns() >= 0)
+            d1[ring_rows, self.stiff_columns()[ring_rows]] = stiff_delta1_over_L * L
         return Sheet(L=L, b=geometry.slit_width_mm, delta2=geometry.delta2_over_L * L, H=H, delta1=d1)
 
 
@@ -123,13 +129,17 @@ def design_problem(spec: DesignSpec, target: Target, cells: CellTable | None, ri
 
 def build_design(spec: DesignSpec, target: Target, cells: CellTable | None, ring: RingTable | None) -> Design:
     """Set up the problem of ``spec``, run its optimisers on it and regularise the best run (axisymmetric
-    designs, :func:`~kirigami.design.smoothness.regularise`); refuse a design on unconverged data."""
+    designs, :func:`~kirigami.design.smoothness.regularise`) or straighten it (path designs,
+    :func:`~kirigami.design.turning.straighten`); refuse a design on unconverged data."""
     problem = design_problem(spec, target, cells, ring)
     log.info("design %s: %s target %s, %d rows x %d cells, R = %.4g mm", spec.name, spec.kind, target.source,
              spec.n_rows, spec.n_phi, problem.R)
     runs = optimise(problem, spec.optimisers)
     best = best_run(runs)
-    kept_u, record = regularise(problem, best.u, spec.optimisers, best.objective)
+    if problem.kind == "path":
+        kept_u, record = straighten(problem, best.u, spec.optimisers, best.objective)
+    else:
+        kept_u, record = regularise(problem, best.u, spec.optimisers, best.objective)
     design = Design(spec.name, problem, runs, kept_u, record)
     bad = problem.terms(design.u)["invalid_rows"]
     if bad:

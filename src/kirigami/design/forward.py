@@ -8,7 +8,8 @@ r"""Forward models of the inverse design (Eqs. 2-3 and 5-6 of Jin et al. 2020) a
 from __future__ import annotations
 
 import numpy as np
-import shapely
+
+from kirigami.inputs.resample import douglas_peucker
 
 
 def polyline_distance(points: np.ndarray, polyline: np.ndarray, squared: bool = False) -> np.ndarray:
@@ -34,9 +35,12 @@ def polyline_distance(points: np.ndarray, polyline: np.ndarray, squared: bool = 
 
 
 def simplified(polyline: np.ndarray, tol: float = 1e-9) -> np.ndarray:
-    """The polyline without its (to ``tol`` mm) collinear vertices: the same distances, fewer segments."""
-    line = shapely.simplify(shapely.LineString(polyline), tol, preserve_topology=False)
-    return np.asarray(line.coords, dtype=float)
+    """The polyline without its (to ``tol`` mm) collinear vertices: the same distances, fewer segments.
+
+    Douglas-Peucker at ``tol`` (:func:`kirigami.inputs.resample.douglas_peucker`); the default only drops
+    exactly collinear points: a target's resampling to what a design resolves is done once, on loading
+    (:class:`kirigami.inputs.targets.TargetSettings`)."""
+    return douglas_peucker(polyline, tol)
 
 
 def axisymmetric_rows(H, eps_z, eps_phi, R: float):

@@ -19,7 +19,7 @@ table, ``eps^i = eps(H^i/L, delta1^i/L)``.  Inflated, the row sits at
 ``d`` the distance to the closest point of the target polyline, ``H_A`` its
 height.
 
-**Planar path** ``P`` (Eqs. 4-6).  Every row is a ring of ``H/L = 0.5`` with
+**Planar path** ``P`` (Eqs. 4-6).  Every bending row is a ring of ``H/L = 0.5`` with
 one stiff cell at angle ``phi^i`` (0 or pi) and ``n_phi - 1`` cells of hinge
 ``delta1^i``; the ring bends by ``dtheta(delta1^i)`` towards its stiff cell.
 The design variable is the signed turning ``beta^i = cos(phi^i) dtheta^i`` in
@@ -44,6 +44,17 @@ chord of row ``i`` at its mid-height direction; the design minimises
 (The equations are those of DESIGN.md section 6; the paper's full text was
 not at hand to cross-check the indices of Eqs. 5-6.)
 
+**Straight rows.**  With the cell table a row may also be *uniform*: no stiff
+cell, every cell at one ``delta1^i`` (:class:`~kirigami.design.path_rows.UniformRow`),
+``eps_z^i`` the cell table's at ``(H/L, delta1^i/L)``, ``beta^i = 0``.  (In the
+paper's model a straight row is the stiff ring, the shortest row there is, so
+length on a straight part could only be bought by zig-zags of full bends.)  One
+variable per row, ``s = 2u - 1``, passes through both kinds
+(:meth:`PathProblem.rows_at`): ``|s| <= c`` a uniform row, softest (longest) at
+``s = 0``, at the ring's stiff value at ``|s| = c``, where it is the ring at
+``beta = 0``; beyond, the ring turning by ``sign(s) dtheta_max (|s| - c)/(1 - c)``.
+The row's height ``H (1 + eps_z)`` and turning are continuous in ``s``.
+
 Every problem sees its variables scaled to their bounds, ``u in [0, 1]^n``
 (``H`` and ``delta1`` of a row differ by two orders of magnitude in mm).  A
 row that lands where the tables have no converged data costs :data:`PENALTY`
@@ -58,6 +69,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from kirigami.design.forward import axisymmetric_rows, path_rows, polyline_distance, simplified
+from kirigami.design.path_rows import STRAIGHT_SPAN, TargetMarch, UniformRow, path_row_heights
 from kirigami.inputs.tables import CellTable, RingTable
 from kirigami.inputs.targets import Target
 
@@ -213,7 +225,15 @@ class AxisymmetricProblem(Problem):
 
 
 class PathProblem(Problem):
-    """Eq. 4: rows of ``H/L = ring.H_over_L``, one stiff cell each, signed turning ``beta^i``."""
+    """Eq. 4 with straight rows: each row a bending ring (``H/L = ring.H_over_L``, one stiff cell, signed
+    turning ``beta^i``) or a uniform row (no stiff cell, every cell at one ``delta1^i``, no turning).
+
+    One variable per row, ``s = 2u - 1 in [-1, 1]`` (:meth:`rows_at`): with a cell table, ``|s| <= c``
+    (``c = STRAIGHT_SPAN``) is a uniform row whose ``delta1/L`` runs from the table's softest (``s = 0``,
+    the longest straight row) to the ring's stiff value (``|s| = c``, where it is the ring at ``beta = 0``);
+    ``|s| > c`` the ring turning by ``beta = sign(s) dtheta_max (|s| - c)/(1 - c)``.  Without a cell table
+    ``c = 0``: the paper's rings only, ``beta = s dtheta_max``.
+    """
 
     kind = "path"
 
@@ -231,21 +251,48 @@ class PathProblem(Problem):
         self.hi = np.full(self.n_rows, self.beta_max)
         self.polyline = simplified(target.points)
         self.target_size = target.length
+        self.straight_span = STRAIGHT_SPAN if cells is not None else 0.0
+        self.uniform = UniformRow.of(cells, ring) if cells is not None else None
+
+    def rows_at(self, u) -> dict[str, np.ndarray]:
+        """Each row's kind and cells at ``u``: ``straight`` (a uniform row), ``beta_rad``, ``delta1_over_L``
+        (the soft cells' of a ring, every cell's of a uniform row) and ``eps_z``."""
+        s = 2.0 * np.asarray(u, dtype=float) - 1.0
+        a, c = np.abs(s), self.straight_span
+        beta = np.sign(s) * self.beta_max * np.clip((a - c) / (1.0 - c), 0.0, 1.0)
+        d, eps_z = self.ring.row(np.abs(beta))
+        straight = a <= c if c > 0 else np.zeros(s.shape, dtype=bool)
+        if c > 0:
+            d_u = self.uniform.delta1_over_L(np.clip(a / c, 0.0, 1.0))
+            d = np.where(straight, d_u, d)
+            eps_z = np.where(straight, self.uniform.eps_z(d_u), eps_z)
+        return {"straight": straight, "beta_rad": np.where(straight, 0.0, beta), "delta1_over_L": d, "eps_z": eps_z}
 
     def decode(self, u) -> np.ndarray:
-        """``beta`` per row of the normalised ``u``."""
-        return (2.0 * np.asarray(u, dtype=float) - 1.0) * self.beta_max
+        """``beta`` per row of the normalised ``u`` (0 for a uniform row)."""
+        return self.rows_at(u)["beta_rad"]
 
     def encode(self, beta) -> np.ndarray:
-        return (np.asarray(beta, dtype=float) / self.beta_max + 1.0) / 2.0
+        """``u`` of rings turning by ``beta`` (``beta = 0``: the ring at its stiff value, straight)."""
+        c = self.straight_span
+        b = np.asarray(beta, dtype=float)
+        return (np.sign(b) * (c + (1.0 - c) * np.abs(b) / self.beta_max) + 1.0) / 2.0
+
+    def encode_straight(self, delta1_over_L) -> np.ndarray:
+        """``u`` of uniform (straight) rows with every cell at ``delta1_over_L`` (needs the cell table)."""
+        if self.uniform is None:
+            raise DesignError("a straight (uniform) row needs the cell table (cell_strains.csv)")
+        return (self.straight_span * self.uniform.position(delta1_over_L) + 1.0) / 2.0
 
     def predict(self, u) -> dict[str, np.ndarray]:
-        beta = self.decode(u)
-        d, eps_z = self.ring.row(np.abs(beta))
+        rows = self.rows_at(u)
+        beta, d, eps_z, straight = rows["beta_rad"], rows["delta1_over_L"], rows["eps_z"], rows["straight"]
         h = self.H * (1.0 + eps_z)
         x, z, theta = path_rows(h, beta)
-        out = {"beta_rad": beta, "delta1_over_L": d, "phi_rad": np.where(beta < 0, np.pi, 0.0), "eps_z": eps_z,
-               "h_mm": h, "theta_rad": theta, "x_mm": x, "z_mm": z, "length_mm": h.sum(axis=-1)}
+        stiff = np.where(straight, -1, np.where(beta < 0, self.n_phi // 2, 0))
+        out = {"beta_rad": beta, "straight": straight, "delta1_over_L": d,
+               "phi_rad": np.where(straight, np.nan, np.where(beta < 0, np.pi, 0.0)), "stiff_column": stiff,
+               "eps_z": eps_z, "h_mm": h, "theta_rad": theta, "x_mm": x, "z_mm": z, "length_mm": h.sum(axis=-1)}
         if self.cells is not None:
             _, eps_phi = self.cells.strains(np.full_like(d, self.ring.H_over_L), d)
             out["eps_phi"] = eps_phi
@@ -253,9 +300,21 @@ class PathProblem(Problem):
         return out
 
     def row_points(self, u):
-        p = self.predict(u)
-        return np.stack([p["x_mm"], p["z_mm"]], axis=-1), p["length_mm"], np.isnan(p["eps_z"]).sum(axis=-1)
+        rows = self.rows_at(u)
+        x, z, _ = path_rows(self.H * (1.0 + rows["eps_z"]), rows["beta_rad"])
+        return np.stack([x, z], axis=-1), (self.H * (1.0 + rows["eps_z"])).sum(axis=-1), \
+            np.isnan(rows["eps_z"]).sum(axis=-1)
+
+    def length_range(self) -> tuple[float, float]:
+        """The lengths ``n_z`` rows can add up to: all straight-stiff to all straight-softest (or, without a
+        cell table, the ring's shortest to its longest row), mm."""
+        return tuple(self.n_rows * h for h in path_row_heights(self.ring, self.cells, self.L))
 
     def initial_guess(self) -> np.ndarray:
-        """A straight balloon: the smallest turning the ring table allows (0 when ``d`` reaches the stiff value)."""
-        return np.full(self.n_rows, self.encode(self.ring.dtheta_min))
+        """Rows laid along the target (:meth:`~kirigami.design.path_rows.TargetMarch.fit`: each a ring turning
+        by what the target turns over it, or a uniform row where it is straight, their ``delta1`` fitting the
+        length); without a cell table the paper's start, a straight balloon of the straightest rings."""
+        if self.uniform is None:
+            return np.full(self.n_rows, self.encode(self.ring.dtheta_min))
+        beta, straight, d = TargetMarch(self.target.points, self.H, self.ring, self.uniform).fit(self.n_rows)
+        return np.where(straight, self.encode_straight(d), self.encode(beta))

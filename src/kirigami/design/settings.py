@@ -1,7 +1,8 @@
 """The config sections a design reads, as small typed objects built once from the validated config.
 
 * :class:`DesignSpec`: one design request (name, kind, rows x cells) with the above, the load and the
-  optimiser settings (:class:`kirigami.design.optimisers.OptimiserSettings`).
+  optimiser settings (:class:`kirigami.design.optimisers.OptimiserSettings`), and how its target is read
+  (:class:`kirigami.inputs.targets.TargetSettings`, config section ``targets``).
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from dataclasses import dataclass
 from kirigami.design.optimisers import OptimiserSettings
 from kirigami.design.problems import KINDS, DesignError
 from kirigami.inputs.sections import Geometry, RingSettings
+from kirigami.inputs.targets import TargetSettings
 
 
 @dataclass(frozen=True)
@@ -26,13 +28,15 @@ class DesignSpec:
     ring: RingSettings
     Pbar_N_per_mm: float
     optimisers: OptimiserSettings
+    target: TargetSettings = TargetSettings()
 
     @classmethod
     def from_config(cls, name: str, kind: str, n_rows: int, n_phi: int, cfg: dict) -> DesignSpec:
         """From the ``geometry``, ``ring``, ``load`` and ``designs.optimisers`` sections of ``cfg``."""
         return cls(name, kind, n_rows, n_phi, Geometry.from_config(cfg["geometry"]),
                    RingSettings.from_config(cfg["ring"]), float(cfg["load"]["Pbar_N_per_mm"]),
-                   OptimiserSettings.from_config(cfg.get("designs", {}).get("optimisers", {})))
+                   OptimiserSettings.from_config(cfg.get("designs", {}).get("optimisers", {})),
+                   TargetSettings.from_config(cfg.get("targets")))
 
     @property
     def L(self) -> float:

@@ -79,6 +79,18 @@ def unregularised_record(problem: Problem, u0: np.ndarray, f0: float, reason: st
             "tried": []}
 
 
+def weighted_refine(regularised: Regularised, u0: np.ndarray, settings: OptimiserSettings, limit: float,
+                    what: str):
+    """:func:`refine` from ``u0`` on a regularised objective of weight ``regularised.weight``; ``(run, plain
+    objective, whether it is <= limit, the record of the try)``."""
+    w = regularised.weight
+    run = refine(regularised, u0, settings, name=f"{what} w={w:g}")
+    f = float(regularised.problem.objective(run.u))
+    ok = f <= limit
+    return run, f, ok, {"weight": w, "objective_mm": f, "evaluations": run.evaluations,
+                        "wall_time_s": run.wall_time_s, "within_tolerance": ok}
+
+
 def regularise(problem: Problem, u0: np.ndarray, settings: OptimiserSettings | dict | None = None,
                f0: float | None = None) -> tuple[np.ndarray, dict]:
     """The smoothest design near ``u0`` whose plain objective stays within the tolerance: ``(u, record)``.
@@ -99,11 +111,9 @@ def regularise(problem: Problem, u0: np.ndarray, settings: OptimiserSettings | d
         return u0, unregularised_record(problem, u0, f0, "no smoothness weights (designs.optimisers)")
     tol, rho0, tried = float(s.smoothness_tolerance_mm), roughness(problem, u0), []
     for w in sorted(s.smoothness_weights, reverse=True):
-        run = refine(Regularised(problem, w), u0, s, name=f"smoothness w={w:g}")
-        f, rho = float(problem.objective(run.u)), roughness(problem, run.u)
-        ok = f <= f0 + tol
-        tried.append({"weight": w, "objective_mm": f, "roughness": rho, "evaluations": run.evaluations,
-                      "wall_time_s": run.wall_time_s, "within_tolerance": ok})
+        run, f, ok, entry = weighted_refine(Regularised(problem, w), u0, s, f0 + tol, "smoothness")
+        rho = roughness(problem, run.u)
+        tried.append({**entry, "roughness": rho})
         log.info("smoothness: weight %g mm: plain objective %.6g mm (optimum %.6g + %g), roughness %.6g "
                  "(was %.6g), %d evaluations, %.2f s: %s", w, f, f0, tol, rho, rho0, run.evaluations,
                  run.wall_time_s, "kept" if ok else "over the tolerance")

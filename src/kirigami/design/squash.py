@@ -25,6 +25,7 @@ from kirigami.design.silhouettes import mismatch_record
 from kirigami.design.strip_rows import (RemovalSettings, bulb_frame, checked_design, eps_phi_e_range, profile_record,
                                         reach_eps, runs_record, strip_design, strip_hoop, strip_rects)
 from kirigami.design.summary import table_record
+from kirigami.design.turning import path_measures, straighten
 from kirigami.geometry.sheet import Sheet
 from kirigami.inputs.tables import CellTable, RingTable, StripTable, file_digest
 from kirigami.inputs.targets import SquashTarget
@@ -86,6 +87,8 @@ def design_squash(cfg: dict, target: SquashTarget, cells: CellTable, ring: RingT
         log.warning("squash: the neck's rows (%d cells around) turn as the %d-cell ring of the ring table (the "
                     "paper's approximation; not FE-checked here)", n_phi, cfg["ring"]["n_cells"])
     neck = checked_design("squash-neck", PathProblem(target.neck, ring, nn, n_phi, L, cells), settings)
+    neck.kept_u, neck.smoothness = straighten(neck.problem, neck.runs[neck.best].u, settings,
+                                              neck.runs[neck.best].objective)
     first_b, bulb, history = strip_design("squash-bulb", target.bulb, cells, nb, n_phi, geometry, removal, hoop,
                                           settings, strip_table=strip_table)
     joint, jb, jn = _joint(bulb, neck, settings)
@@ -125,8 +128,9 @@ def squash_sheet(bulb_pred: dict, neck_pred: dict, shape: SquashShape, geometry:
     H = np.r_[bulb_pred["H_mm"], np.full(nn, ring.H_over_L * L)]
     d1 = np.vstack([np.repeat(bulb_pred["delta1_over_L"][:, None] * L, n_phi, axis=1),
                     np.repeat(neck_pred["delta1_over_L"][:, None] * L, n_phi, axis=1)])
-    stiff = np.where(neck_pred["phi_rad"] > 0, n_phi // 2, 0)
-    d1[nb + np.arange(nn), stiff] = ring.stiff_delta1_over_L * L
+    stiff = np.asarray(neck_pred["stiff_column"])
+    ring_rows = np.flatnonzero(stiff >= 0)
+    d1[nb + ring_rows, stiff[ring_rows]] = ring.stiff_delta1_over_L * L
     sheet = Sheet(L=L, b=b, delta2=geometry.delta2_over_L * L, H=H, delta1=d1)
     strips = np.asarray(bulb_pred.get("strip", np.zeros(nb, bool)))
     rects = strip_rects(bulb_pred["H_mm"], bulb_pred["delta1_over_L"] * L,
@@ -134,7 +138,7 @@ def squash_sheet(bulb_pred: dict, neck_pred: dict, shape: SquashShape, geometry:
     Y = sheet.row_bottoms
     cells_removed = []
     for i, m in enumerate(shape.removed_per_side):
-        cols = removed_columns(int(stiff[i]), n_phi, int(m))
+        cols = removed_columns(max(int(stiff[i]), 0), n_phi, int(m))  # a uniform row: about column 0
         cells_removed.append(cols)
         for c in cols:
             rects.append((c * L, float(Y[nb + i]), (c + 1) * L, float(Y[nb + i + 1])))
@@ -151,7 +155,8 @@ def squash_frame(bulb_pred: dict, neck_pred: dict, shape: SquashShape, stiff: np
     H = neck_pred["h_mm"] / (1 + neck_pred["eps_z"])
     n = pd.DataFrame({
         "index": len(b) + np.arange(nn), "part": "neck", "H_mm": H, "H_over_L": H / L, "delta1_over_L": neck_pred["delta1_over_L"], "phi_rad": neck_pred["phi_rad"],
-        "stiff_column": stiff, "beta_rad": neck_pred["beta_rad"], "eps_z": neck_pred["eps_z"],
+        "stiff_column": stiff, "row": np.where(neck_pred["straight"], "uniform", "ring"),
+        "beta_rad": neck_pred["beta_rad"], "eps_z": neck_pred["eps_z"],
         "eps_phi_kirigami": neck_pred.get("eps_phi", np.full(nn, np.nan)),
         "removed_cells": [" ".join(map(str, c)) for c in cells_removed], "n_removed_cells": [len(c) for c in cells_removed],
         "eps_phi": shape.neck_radius / R - 1, "h_mm": neck_pred["h_mm"],
@@ -216,7 +221,8 @@ def squash_summary(d: SquashDesigns, cfg: dict, paths: dict[str, str], improved:
         "improved_bulb": {**runs_record(bulb), "shape_mismatch_mm": bulb.problem.shape_mismatch(bulb.u)},
         "constant_w_e": {**runs_record(d.bulb_const), "w_e_mm": const,
                          "shape_mismatch_mm": d.bulb_const.problem.shape_mismatch(d.bulb_const.u)},
-        "neck": {**runs_record(neck), "terms": neck_prob.terms(neck.u)},
+        "neck": {**runs_record(neck), "terms": neck_prob.terms(neck.u), "path_measures": path_measures(neck_prob, neck.u),
+                 "straight_rows": int(neck.prediction["straight"].sum())},
         "joint": {**runs_record(joint), "two_step_objective_mm": float(joint_prob.objective(two_step_u)),
                   "terms": joint_prob.terms(joint.u), "two_step_terms": joint_prob.terms(two_step_u)},
         "cut_pattern": {"slits": n_slits, "removed_regions": len(improved.removed), "width_mm": improved.sheet.width,

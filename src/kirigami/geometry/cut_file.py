@@ -10,7 +10,9 @@ the sheet is rolled.
 
 Units are mm: ``width="...mm" height="...mm"`` and a ``viewBox`` in mm, so one
 user unit is one millimetre; the SVG ``y`` runs down, so ``Y = height - y``.
-Every slit is one closed ``<path class="slit">``: a slot with semicircular
+The file has Inkscape layers (``<g inkscape:groupmode="layer">``: ``outline``, ``slits``, ``removed``),
+hairline strokes by default (:data:`HAIRLINE_MM`, the 0.001 in that laser drivers take as a vector cut),
+stroke width and colours set by :class:`SvgStyle`.  Every slit is one closed ``<path class="slit">``: a slot with semicircular
 tips (two lines and two arcs) when it lies inside the sheet, the clipped slot
 outline (polygon, tips as polylines) where the sheet's edge cuts it.  The
 sheet's outline is a separate path.  *Removed regions* (cells or strips cut
@@ -18,13 +20,15 @@ out of the sheet, a later design step) are rectangles passed as ``removed``:
 each is drawn as a cut outline and slits are clipped out of it.
 
 :func:`read_cut_file` reads such a file back (sheet size, each slit's centre segment, the removed
-outlines), as the 3D renders draw it: what is drawn is what is cut.
+outlines), as the 3D renders draw it: what is drawn is what is cut; :func:`read_cut_paths` gives the
+path data themselves (for :mod:`kirigami.geometry.cut_sheet`).  Both read files with and without layers.
 """
 
 from __future__ import annotations
 
 import re
 import xml.etree.ElementTree as ET
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Sequence
 
@@ -36,15 +40,27 @@ from kirigami.geometry.sheet import Sheet, Slit, sheet_slits
 from kirigami.files import atomic_path
 
 SVG_NS = "http://www.w3.org/2000/svg"
+INKSCAPE_NS = "http://www.inkscape.org/namespaces/inkscape"
 CUT_STROKE = "#ff0000"       # slits and removed regions: cut
 OUTLINE_STROKE = "#0000ff"   # the sheet's outline: cut last
-STROKE_MM = 0.05
+LABEL_FILL = "#000000"       # labels: engrave or leave out
+HAIRLINE_MM = 0.0254         # 0.001 in: what laser drivers (Epilog, Trotec, LightBurn) read as a vector cut
 TOL = 1e-9
 NUMBER = re.compile(r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?")
 
 
 class CutFileError(ValueError):
     """A cut file that cannot be read back; the message names it."""
+
+
+@dataclass(frozen=True)
+class SvgStyle:
+    """Stroke width (mm) and colours of a cut file's layers."""
+
+    stroke_mm: float = HAIRLINE_MM
+    cut: str = CUT_STROKE
+    outline: str = OUTLINE_STROKE
+    labels: str = LABEL_FILL
 
 
 def _fmt(v: float) -> str:
@@ -106,38 +122,61 @@ def slit_paths(sheet: Sheet, removed: Sequence[tuple[float, float, float, float]
     return paths
 
 
+def svg_root(x0: float, y0: float, width: float, height: float, title: str, desc: str) -> ET.Element:
+    """An SVG document of ``width x height`` mm whose user unit is 1 mm (``viewBox`` from ``(x0, y0)``)."""
+    ET.register_namespace("", SVG_NS)
+    ET.register_namespace("inkscape", INKSCAPE_NS)
+    root = ET.Element(f"{{{SVG_NS}}}svg", {"width": f"{_fmt(width)}mm", "height": f"{_fmt(height)}mm",
+                                          "viewBox": f"{_fmt(x0)} {_fmt(y0)} {_fmt(width)} {_fmt(height)}",
+                                          "version": "1.1"})
+    ET.SubElement(root, f"{{{SVG_NS}}}title").text = title
+    ET.SubElement(root, f"{{{SVG_NS}}}desc").text = desc
+    return root
+
+
+def svg_layer(root: ET.Element, ident: str, label: str, colour: str, style: SvgStyle, text: bool = False) -> ET.Element:
+    """An Inkscape layer ``ident`` (stroked paths of ``colour``, or filled text when ``text``)."""
+    paint = ({"fill": colour, "stroke": "none"} if text else
+             {"fill": "none", "stroke": colour, "stroke-width": _fmt(style.stroke_mm)})
+    return ET.SubElement(root, f"{{{SVG_NS}}}g", {"id": ident, f"{{{INKSCAPE_NS}}}groupmode": "layer",
+                                                 f"{{{INKSCAPE_NS}}}label": label, **paint})
+
+
+def add_path(layer: ET.Element, cls: str, d: str) -> None:
+    ET.SubElement(layer, f"{{{SVG_NS}}}path", {"class": cls, "d": d})
+
+
+def save_svg(root: ET.Element, path: str | Path) -> None:
+    """Write the document atomically."""
+    tree = ET.ElementTree(root)
+    ET.indent(tree)
+    with atomic_path(path) as tmp:
+        tree.write(tmp, encoding="utf-8", xml_declaration=True)
+
+
 def write_svg(sheet: Sheet, path: str | Path, removed: Sequence[tuple[float, float, float, float]] = (),
-              title: str = "kirigami sheet") -> int:
+              title: str = "kirigami sheet", style: SvgStyle = SvgStyle()) -> int:
     """Write the cut file of ``sheet`` to ``path``; returns the number of slit paths.
 
     ``removed``: rectangles ``(x0, y0, x1, y1)`` in sheet mm cut out of the sheet.
     """
     W, Ht = sheet.width, sheet.height
-    ET.register_namespace("", SVG_NS)
-    root = ET.Element(f"{{{SVG_NS}}}svg", {"width": f"{_fmt(W)}mm", "height": f"{_fmt(Ht)}mm",
-                                          "viewBox": f"0 0 {_fmt(W)} {_fmt(Ht)}", "version": "1.1"})
-    ET.SubElement(root, f"{{{SVG_NS}}}title").text = title
-    ET.SubElement(root, f"{{{SVG_NS}}}desc").text = (
+    root = svg_root(0.0, 0.0, W, Ht, title, (
         f"{sheet.n_cols} cells around (L = {sheet.L:g} mm), {sheet.n_rows} rows, H = "
         + ", ".join(f"{h:.3f}" for h in sheet.H) + f" mm (bottom to top); slit width b = {sheet.b:g} mm, "
         f"delta2 = {sheet.delta2:g} mm. Units: mm. Red: cut slits; blue: sheet outline. The seam x = 0 / x = W "
-        "joins when the sheet is rolled.")
-    style = {"fill": "none", "stroke-width": _fmt(STROKE_MM)}
-    outline = ET.SubElement(root, f"{{{SVG_NS}}}g", {"id": "outline", "stroke": OUTLINE_STROKE, **style})
-    ET.SubElement(outline, f"{{{SVG_NS}}}path", {"class": "outline",
-                                                "d": f"M0,0 L{_fmt(W)},0 L{_fmt(W)},{_fmt(Ht)} L0,{_fmt(Ht)} Z"})
-    slits = ET.SubElement(root, f"{{{SVG_NS}}}g", {"id": "slits", "stroke": CUT_STROKE, **style})
+        "joins when the sheet is rolled."))
+    outline = svg_layer(root, "outline", "outline", style.outline, style)
+    add_path(outline, "outline", f"M0,0 L{_fmt(W)},0 L{_fmt(W)},{_fmt(Ht)} L0,{_fmt(Ht)} Z")
+    slits = svg_layer(root, "slits", "cut", style.cut, style)
     paths = slit_paths(sheet, removed)
     for d in paths:
-        ET.SubElement(slits, f"{{{SVG_NS}}}path", {"class": "slit", "d": d})
+        add_path(slits, "slit", d)
     if removed:
-        g = ET.SubElement(root, f"{{{SVG_NS}}}g", {"id": "removed", "stroke": CUT_STROKE, **style})
+        g = svg_layer(root, "removed", "removed regions", style.cut, style)
         for d in _polygon_paths(shapely.union_all([box(*r) for r in removed]).intersection(box(0, 0, W, Ht)), Ht):
-            ET.SubElement(g, f"{{{SVG_NS}}}path", {"class": "removed", "d": d})
-    tree = ET.ElementTree(root)
-    ET.indent(tree)
-    with atomic_path(path) as tmp:
-        tree.write(tmp, encoding="utf-8", xml_declaration=True)
+            add_path(g, "removed", d)
+    save_svg(root, path)
     return len(paths)
 
 
@@ -158,11 +197,9 @@ def path_points(d: str) -> np.ndarray:
     return np.asarray(pts, dtype=float).reshape(-1, 2)
 
 
-def read_cut_file(path) -> dict:
-    """Sheet size and cuts of a ``cut_pattern.svg`` in sheet coordinates (mm, ``y`` up from the bottom).
-
-    Returns ``{"width", "height", "slits": (n, 2, 2) centre segments, "removed": [polygons (k, 2)]}``.
-    """
+def read_cut_paths(path) -> dict:
+    """The path data of a ``cut_pattern.svg``: ``{"width", "height", "slit": [d, ...], "removed": [d, ...]}``
+    (SVG coordinates, ``Y = height - y``), in file order, with or without layers."""
     path = Path(path)
     try:
         root = ET.parse(path).getroot()
@@ -171,13 +208,24 @@ def read_cut_file(path) -> dict:
     view = [float(v) for v in root.get("viewBox", "").split()]
     if len(view) != 4:
         raise CutFileError(f"cut file {path} has no viewBox (the sheet's size in mm)")
-    W, Ht = view[2], view[3]
-    slits, removed = [], []
+    out = {"width": view[2], "height": view[3], "slit": [], "removed": []}
     for el in root.iter(f"{{{SVG_NS}}}path"):
         cls = el.get("class", "")
-        if cls not in ("slit", "removed"):
-            continue
-        pts = path_points(el.get("d", ""))
+        if cls in ("slit", "removed"):
+            out[cls].append(el.get("d", ""))
+    return out
+
+
+def read_cut_file(path) -> dict:
+    """Sheet size and cuts of a ``cut_pattern.svg`` in sheet coordinates (mm, ``y`` up from the bottom).
+
+    Returns ``{"width", "height", "slits": (n, 2, 2) centre segments, "removed": [polygons (k, 2)]}``.
+    """
+    paths = read_cut_paths(path)
+    W, Ht = paths["width"], paths["height"]
+    slits, removed = [], []
+    for cls, d in [("slit", d) for d in paths["slit"]] + [("removed", d) for d in paths["removed"]]:
+        pts = path_points(d)
         if len(pts) < 2:
             continue
         pts = np.column_stack([pts[:, 0], Ht - pts[:, 1]])

@@ -1,7 +1,7 @@
 """The study's configuration: schema validation plus the cross-field checks.
 
-The JSON schema (``workflow/schemas/config.schema.yaml``, read by inputs/schema.py) fixes every
-field's type and range and refuses unknown keys; :func:`check_config` adds what a schema cannot say
+The JSON schema (``kirigami/data/config.schema.yaml``, linked as ``workflow/schemas/config.schema.yaml``;
+read by inputs/schema.py) fixes every field's type and range and refuses unknown keys; :func:`check_config` adds what a schema cannot say
 (every cell the config names geometrically feasible, inputs/feasibility.py; the coating thicker than
 the sheet, ordered bounds, valid target files).  Each error names the config key the user wrote and
 what is allowed.  Both run before any compute, from the Snakefile and from the command line.
@@ -15,6 +15,7 @@ from typing import Any
 import yaml
 
 from kirigami.inputs.feasibility import check_cells_feasible
+from kirigami.inputs.packaged import packaged_target
 from kirigami.inputs.schema import ROOT, SCHEMA_PATH, ConfigError, allowed, load_schema, validate_schema
 from kirigami.inputs.sections import Geometry
 from kirigami.inputs.targets import TargetError, load_target
@@ -51,9 +52,14 @@ def design_names(cfg: dict) -> list[str]:
 
 
 def resolve_path(path: str | Path) -> Path:
-    """A config path (relative to the project): as given if it exists from here, else under :data:`ROOT`."""
+    """A config path (relative to the project): as given if it exists from here, else under :data:`ROOT`,
+    else (a ``resources/targets/`` path, with the package installed elsewhere) the shipped copy."""
     p = Path(path)
-    return p if p.is_absolute() or p.exists() or not (ROOT / p).exists() else ROOT / p
+    if p.is_absolute() or p.exists():
+        return p
+    if (ROOT / p).exists():
+        return ROOT / p
+    return packaged_target(p) or p
 
 
 def _check_designs(cfg: dict) -> None:

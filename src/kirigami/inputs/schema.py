@@ -1,19 +1,22 @@
 """The study's JSON schema, and its faults told in words.
 
-``workflow/schemas/config.schema.yaml`` fixes every config field's type and range and refuses
-unknown keys; :func:`validate_schema` reports each fault with the field's dotted path, the
+The schema ships with the package (``kirigami/data/config.schema.yaml``, read through
+:mod:`importlib.resources`, so an installed ``kirigami`` finds it from any folder; the workflow's
+``workflow/schemas/config.schema.yaml`` is a link to it).  It fixes every config field's type and
+range and refuses unknown keys; :func:`validate_schema` reports each fault with the field's dotted path, the
 value's fault and what the field allows (:func:`allowed`), so a user sees the key they wrote.
 """
 
 from __future__ import annotations
 
+from importlib import resources
 from pathlib import Path
 
 import jsonschema
 import yaml
 
 ROOT = Path(__file__).resolve().parents[3]
-SCHEMA_PATH = ROOT / "workflow" / "schemas" / "config.schema.yaml"
+SCHEMA_PATH = resources.files("kirigami") / "data" / "config.schema.yaml"
 
 
 class ConfigError(ValueError):
@@ -22,8 +25,7 @@ class ConfigError(ValueError):
 
 def load_schema() -> dict:
     """The config schema, as a mapping."""
-    with open(SCHEMA_PATH) as f:
-        return yaml.safe_load(f)
+    return yaml.safe_load(SCHEMA_PATH.read_text())
 
 
 def field_path(path) -> str:

@@ -13,16 +13,25 @@ the file was made), the first other line is the header:
   length ``L_P`` is the polyline's.
 
 Anything else is refused with a :class:`TargetError` naming the file and the
-line.
+line.  A target may also be drawn: an ``.svg`` file (:mod:`kirigami.inputs.svg_target`).
+
+On loading, a target is brought to what a design resolves (:class:`TargetSettings`,
+:mod:`kirigami.inputs.resample`): a file of more than ``exact_up_to_points`` points (a digitised
+photograph, a CAD export, a scan), a drawing, or a target smoothed on request is simplified by
+Douglas-Peucker to ``tolerance_mm``, endpoints kept; a smaller one is used as written.  What was done
+is the target's ``preparation`` (recorded in the design's ``summary.json``).
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 import numpy as np
+
+from kirigami.inputs.resample import ResampleError, prepare
+from kirigami.inputs.svg_target import SvgTargetError, read_svg_target
 
 KINDS = ("axisymmetric", "path")
 COLUMNS = {"axisymmetric": ("r", "z"), "path": ("x", "z")}
@@ -34,12 +43,55 @@ class TargetError(ValueError):
 
 
 @dataclass(frozen=True)
+class TargetSettings:
+    """How a target is read (config section ``targets``; ``kirigami design --target-tolerance``, ``--smooth``,
+    ``--scale``): the Douglas-Peucker tolerance (mm), the largest point count used as written, the
+    smoothing width (mm, 0: none) and an SVG drawing's mm per user unit (None: the document's)."""
+
+    tolerance_mm: float = 0.05
+    exact_up_to_points: int = 500
+    smooth_mm: float = 0.0
+    scale_mm_per_unit: float | None = None
+
+    @classmethod
+    def from_config(cls, section: dict | None) -> "TargetSettings":
+        """From the config's ``targets`` section (absent keys: the defaults); checked."""
+        known = {k: v for k, v in (section or {}).items() if k in cls.__dataclass_fields__}
+        settings = cls(**known)
+        settings.check()
+        return settings
+
+    def check(self) -> None:
+        """Refuse a setting outside its range with a :class:`TargetError` naming it."""
+        if not (isinstance(self.tolerance_mm, (int, float)) and 0 < self.tolerance_mm <= 10):
+            raise TargetError(f"target tolerance (--target-tolerance, targets.tolerance_mm) = {self.tolerance_mm!r} "
+                              "must be in (0, 10] mm")
+        if not (isinstance(self.exact_up_to_points, int) and self.exact_up_to_points >= 0):
+            raise TargetError(f"targets.exact_up_to_points = {self.exact_up_to_points!r} must be an integer >= 0")
+        if not (isinstance(self.smooth_mm, (int, float)) and 0 <= self.smooth_mm <= 1000):
+            raise TargetError(f"smoothing width (--smooth, targets.smooth_mm) = {self.smooth_mm!r} must be in [0, 1000] mm")
+        if self.scale_mm_per_unit is not None and not (isinstance(self.scale_mm_per_unit, (int, float))
+                                                       and 0 < self.scale_mm_per_unit <= 1e6):
+            raise TargetError(f"SVG scale (--scale, targets.scale_mm_per_unit) = {self.scale_mm_per_unit!r} must be "
+                              "a number of mm per drawing unit in (0, 1e6]")
+
+    def as_dict(self) -> dict:
+        return asdict(self)
+
+
+@dataclass(frozen=True)
 class Target:
-    """A target polyline ``points[k] = (r_k, z_k)`` or ``(x_k, z_k)`` in mm."""
+    """A target polyline ``points[k] = (r_k, z_k)`` or ``(x_k, z_k)`` in mm.
+
+    ``length_mm``: the path's length before simplification (None: the polyline's); ``preparation``:
+    how the points were read and resampled (:func:`kirigami.inputs.resample.prepare`), None when
+    built directly."""
 
     kind: str
     points: np.ndarray
     source: str = ""
+    length_mm: float | None = None
+    preparation: dict | None = None
 
     @property
     def height(self) -> float:
@@ -48,7 +100,9 @@ class Target:
 
     @property
     def length(self) -> float:
-        """``L_P``: the polyline's length."""
+        """``L_P``: the length of the path read (kept through its simplification)."""
+        if self.length_mm is not None:
+            return float(self.length_mm)
         return float(np.sum(np.hypot(*np.diff(self.points, axis=0).T)))
 
     def max_curvature(self) -> float:
@@ -62,7 +116,9 @@ class Target:
 
     def scaled(self, factor: float) -> "Target":
         """The same shape, every coordinate times ``factor``."""
-        return Target(self.kind, self.points * float(factor), f"{self.source} (scaled x{factor:.6g})")
+        length = None if self.length_mm is None else self.length_mm * float(factor)
+        return replace(self, points=self.points * float(factor), source=f"{self.source} (scaled x{factor:.6g})",
+                       length_mm=length)
 
 
 def _fail(path: Path, line: int | None, msg: str) -> None:
@@ -70,13 +126,52 @@ def _fail(path: Path, line: int | None, msg: str) -> None:
     raise TargetError(f"{where}: {msg}")
 
 
-def load_target(path: str | Path, kind: str) -> Target:
-    """Read and validate the target ``path`` of ``kind`` (``axisymmetric`` or ``path``)."""
+def load_target(path: str | Path, kind: str, settings: TargetSettings | None = None) -> Target:
+    """Read and validate the target ``path`` of ``kind`` (``axisymmetric`` or ``path``): a CSV, or an SVG
+    drawing (``.svg``), then prepared by ``settings`` (default :class:`TargetSettings`; see the module)."""
     path = Path(path)
+    settings = settings or TargetSettings()
+    settings.check()
     if kind not in KINDS:
         raise TargetError(f"target kind {kind!r} is not one of {', '.join(KINDS)}")
     if not path.is_file():
         _fail(path, None, "does not exist (or is not a file)")
+    if path.suffix.lower() == ".svg":
+        try:
+            drawn = read_svg_target(path, kind, settings.tolerance_mm, settings.scale_mm_per_unit)
+        except SvgTargetError as e:
+            _fail(path, None, str(e))
+        check_points(path, kind, None, drawn.points)
+        return prepared(path, kind, drawn.points, settings, drawn.info, always=True)
+    return prepared(path, kind, read_csv_points(path, kind), settings, {"format": "csv"})
+
+
+def check_points(path: Path, kind: str, lines: list[int] | None, pts: np.ndarray) -> None:
+    """The rules of ``kind`` on ``pts`` (``lines``: their file lines, None for a drawing's samples)."""
+    lines = lines if lines is not None else [None] * len(pts)
+    if kind == "axisymmetric":
+        check_profile_points(path, lines, pts)
+    else:
+        check_path_points(path, lines, pts)
+
+
+def prepared(path: Path, kind: str, pts: np.ndarray, settings: TargetSettings, info: dict,
+             always: bool = False) -> Target:
+    """The target of the points read, smoothed and simplified by ``settings`` (:func:`~kirigami.inputs.resample.prepare`)."""
+    try:
+        used, length, report = prepare(pts, kind, settings.tolerance_mm, settings.exact_up_to_points,
+                                       settings.smooth_mm, always)
+    except ResampleError as e:
+        _fail(path, None, str(e))
+    if settings.smooth_mm:
+        check_points(path, kind, None, used)
+    report = {**info, **report, "settings": settings.as_dict()}
+    length = length if kind == "path" and report["resampled"] else None   # as read: the polyline's own
+    return Target(kind, used, str(path), length, report)
+
+
+def read_csv_points(path: Path, kind: str) -> np.ndarray:
+    """The points of a CSV target of ``kind``, checked by its rules (the module's note)."""
     try:
         text = path.read_text()
     except (OSError, UnicodeDecodeError) as e:
@@ -116,13 +211,9 @@ def load_target(path: str | Path, kind: str) -> Target:
         _fail(path, None, f"is empty: it needs a header line '{','.join(want)}' and at least {MIN_POINTS} points")
     if len(rows) < MIN_POINTS:
         _fail(path, header_line, f"has {len(rows)} data line(s) after the header; a polyline needs at least {MIN_POINTS}")
-    lines = [n for n, _ in rows]
     pts = np.array([v for _, v in rows], dtype=float)
-    if kind == "axisymmetric":
-        check_profile_points(path, lines, pts)
-    else:
-        check_path_points(path, lines, pts)
-    return Target(kind, pts, str(path))
+    check_points(path, kind, [n for n, _ in rows], pts)
+    return pts
 
 
 def check_profile_points(path: Path, lines: list[int], pts: np.ndarray) -> None:
@@ -151,7 +242,8 @@ def _range(lo: float, hi: float) -> str:
 
 
 def check_reach(target: Target, *, radius: tuple[float, float] | None = None,
-                size: tuple[float, float] | None = None, R: float | None = None, L: float | None = None) -> list[str]:
+                size: tuple[float, float] | None = None, R: float | None = None, L: float | None = None,
+                size_hint: str = "") -> list[str]:
     """Can a design reach ``target`` at all?  Returns warnings; raises :class:`TargetError` when it cannot.
 
     ``radius = (r_lo, r_hi)``: the inflated radii the rows can take, ``R (1 + eps_phi)`` over the
@@ -160,7 +252,7 @@ def check_reach(target: Target, *, radius: tuple[float, float] | None = None,
     reachable band is refused (with the ``n_phi`` that would cover it, given ``R`` and ``L``);
     one partly outside, or a size outside its range, gives a warning that says what the
     optimiser will do: the closest fit, with the rows held at the limit where the target is out
-    of reach.
+    of reach (``size_hint``: what to change, appended to a size warning).
     """
     warnings: list[str] = []
     where = f"target file {target.source}"
@@ -191,7 +283,7 @@ def check_reach(target: Target, *, radius: tuple[float, float] | None = None,
         if not lo <= value <= hi:
             warnings.append(f"{where}: {what} {value:.4g} mm is outside the {what}s the rows can add up to, about "
                             f"{_range(lo, hi)}; the design will miss it by at least {min(abs(value - lo), abs(value - hi)):.3g} "
-                            "mm (the size term of the objective): change the number of rows or scale the target")
+                            f"mm (the size term of the objective): change the number of rows{size_hint} or scale the target")
     return warnings
 
 

@@ -24,7 +24,7 @@ from kirigami.design.summary import reach_warnings, summary
 from kirigami.files import atomic_path, write_csv, write_json
 from kirigami.geometry.cut_file import write_svg
 from kirigami.inputs.tables import CellTable, RingTable, load_cell_table, load_ring_table
-from kirigami.inputs.targets import Target, load_target
+from kirigami.inputs.targets import Target, TargetSettings, load_target
 from kirigami.pipeline.step import save_figure
 from kirigami.plots import design as fig_design
 
@@ -49,7 +49,7 @@ class DesignInputs:
 
 def load_design_inputs(spec: DesignSpec, target_path, cell_table=None, ring_table=None) -> DesignInputs:
     """The target of ``spec.kind``, the cell table when given and the ring table of a path design."""
-    inputs = DesignInputs(load_target(target_path, spec.kind))
+    inputs = DesignInputs(load_target(target_path, spec.kind, spec.target))
     if cell_table is not None:
         inputs.cells = load_cell_table(cell_table)
         inputs.tables["cell"] = (cell_table, inputs.cells)
@@ -113,7 +113,8 @@ def design_figure_files(name: str, design_csv, summary_json, png, pdf, fe_paths=
     """The figure of a design (:func:`kirigami.plots.design.plot_design`) from its table and summary, with
     its column FE before and after the FE-true loop when ``fe_paths`` (:func:`fe_records`) are given."""
     record = json.loads(Path(summary_json).read_text())
-    target = load_target(record["target"]["path"], record["kind"])
+    settings = TargetSettings.from_config(record["target"].get("preparation", {}).get("settings"))
+    target = load_target(record["target"]["path"], record["kind"], settings)
     fig = fig_design.plot_design(name, pd.read_csv(design_csv), record, target, fe_records(fe_paths))
     save_figure(fig, png, pdf)
 

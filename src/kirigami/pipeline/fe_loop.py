@@ -26,17 +26,18 @@ from kirigami.files import write_csv, write_json
 from kirigami.geometry.cut_file import write_svg
 from kirigami.geometry.sheet import Sheet
 from kirigami.inputs.tables import StripTable, load_cell_table, load_strip_table
-from kirigami.inputs.targets import Target, TargetError, load_squash_target, load_target
+from kirigami.inputs.targets import Target, TargetError, TargetSettings, load_squash_target, load_target
 from kirigami.models.column import solve_column, strip_rectangles
 from kirigami.pipeline.column import column_check_files
 
 log = logging.getLogger("kirigami")
 
 
-def loop_target(path) -> Target:
-    """The profile the FE rows are measured against: an axisymmetric target, or a squash target's bulb."""
+def loop_target(path, settings: TargetSettings | None = None) -> Target:
+    """The profile the FE rows are measured against: an axisymmetric target (read by ``settings``), or a
+    squash target's bulb."""
     try:
-        return load_target(path, "axisymmetric")
+        return load_target(path, "axisymmetric", settings)
     except TargetError:
         return load_squash_target(path).bulb
 
@@ -139,7 +140,7 @@ def fe_loop_files(cfg: dict, name: str, design_csv, check_csv, check_json, targe
     """The FE-true loop of design ``name`` (its table design ``design_csv`` and column check), written to
     ``out["design"|"csv"|"json"]``; the ``fe_loop.json`` record."""
     design_frame = design_rows(design_csv, rows)
-    target = loop_target(target_path)
+    target = loop_target(target_path, TargetSettings.from_config(cfg.get("targets")))
     strips = load_strip_table(strip_table) if strip_table else None
     problem = loop_problem(cfg, design_frame, target, load_cell_table(cell_table), n_phi, strips)
     u0 = problem.encode(design_frame["H_over_L"].to_numpy(float), design_frame["delta1_over_L"].to_numpy(float))

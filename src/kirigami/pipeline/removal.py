@@ -10,9 +10,11 @@ written atomically.
 
 from __future__ import annotations
 
+import copy
 import json
 import logging
 from pathlib import Path
+from types import SimpleNamespace
 
 import pandas as pd
 
@@ -26,9 +28,10 @@ from kirigami.design.squash import figure_record as squash_figure_record
 from kirigami.files import write_csv, write_json
 from kirigami.geometry.cut_file import write_svg
 from kirigami.inputs.tables import StripTable, load_cell_table, load_ring_table, load_strip_table
-from kirigami.inputs.targets import load_squash_target, load_target
+from kirigami.inputs.targets import TargetSettings, load_squash_target, load_target
 from kirigami.models.supercell import STRIP_FIELDS, solve_case, strip_record
 from kirigami.pipeline.design import fe_records, save_polydata
+from kirigami.pipeline.request import DesignRequest, staged
 from kirigami.pipeline.step import records, save_figure
 from kirigami.plots.removal import plot_calabash, plot_squash, plot_supercell
 
@@ -67,24 +70,47 @@ def squash(smk) -> None:
              "constant w_e %.3f", *(d.mismatch[k]["silhouette_mm"] for k in SHAPES if k != "joint_strips_only"))
 
 
-def calabash(smk) -> None:
-    """The calabash's designs: rows (with strips, first), cut pattern, shape, summary, figure record."""
-    cfg, out = smk.params.cfg, smk.output
-    paths = {k: str(smk.input[k]) for k in ("target", "cell_table")}
-    strips = strip_input(smk, cfg, paths)
-    d = design_calabash(cfg, load_target(paths["target"], "axisymmetric"), load_cell_table(paths["cell_table"]),
-                        strips)
+def calabash_files(cfg: dict, paths: dict[str, str], strips: StripTable | None, out, name: str = "calabash") -> dict:
+    """The calabash strategy's designs (Eq. 1, then strips) on ``paths["target"]``, with ``removal.calabash``'s rows
+    and cells around, and their files ``out.design``, ``.first``, ``.pattern``, ``.shape``, ``.summary``,
+    ``.figure`` (the rule's outputs, or the folder of ``kirigami design --removal strips``); the summary."""
+    d = design_calabash(cfg, load_target(paths["target"], "axisymmetric", TargetSettings.from_config(cfg.get("targets"))),
+                        load_cell_table(paths["cell_table"]), strips, name=name)
     write_csv(out.design, d.improved_rows())
     write_csv(out.first, d.first_rows())
     sheet, rects = calabash_layout(d, Geometry.from_config(cfg["geometry"]))
-    n_slits = write_svg(sheet, out.pattern, removed=rects,
-                        title=f"kirigami sheet of design {d.improved.name} (strips cut out)")
+    n_slits = write_svg(sheet, out.pattern, removed=rects, title=f"kirigami sheet of design {name} (strips cut out)")
     save_polydata(calabash_mesh(d), out.shape)
     summ = calabash_summary(d, cfg, paths, cut_record(sheet, rects, n_slits))
     write_json(out.summary, summ)
     write_json(out.figure, calabash_figure_record(d))
-    log.info("calabash: shape mismatch %.3f mm without removal, %.3f mm with strips in rows %s",
+    log.info("%s: shape mismatch %.3f mm without removal, %.3f mm with strips in rows %s", name,
              summ["first"]["shape_mismatch_mm"], summ["improved"]["shape_mismatch_mm"], summ["strip_rows"])
+    return summ
+
+
+def calabash(smk) -> None:
+    """The calabash's designs: rows (with strips, first), cut pattern, shape, summary, figure record."""
+    cfg = smk.params.cfg
+    paths = {k: str(smk.input[k]) for k in ("target", "cell_table")}
+    calabash_files(cfg, paths, strip_input(smk, cfg, paths), smk.output)
+
+
+def strip_removal_design(request: DesignRequest, out) -> dict:
+    """``kirigami design --removal strips``: the calabash strategy on the request's target, rows and cells around
+    (Eq. 8 strips), its files and figure written into ``out`` atomically; the summary."""
+    cfg = copy.deepcopy(request.cfg)
+    cfg["removal"]["calabash"] = {"target": str(request.target), "rows": request.rows, "n_phi": request.n_phi}
+    paths = {"target": str(request.target), "cell_table": str(request.cell)}
+    with staged(out, request.name) as stage:
+        files = SimpleNamespace(**{k: stage / f for k, f in (("design", "design.csv"), ("first", "design_first.csv"),
+                                                             ("pattern", "cut_pattern.svg"), ("shape", "shape.vtp"),
+                                                             ("summary", "summary.json"), ("figure", "figure.json"))})
+        summ = calabash_files(cfg, paths, None, files, name=request.name)
+        rec = json.loads(files.figure.read_text())
+        save_figure(plot_calabash(load_target(paths["target"], "axisymmetric"), rec, None),
+                    stage / f"{request.name}.png", stage / f"{request.name}.pdf")
+    return summ
 
 
 def supercell_point(smk) -> None:

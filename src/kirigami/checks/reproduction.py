@@ -1,0 +1,160 @@
+r"""Did a rerun reproduce the committed results?  Tables and records compared value by value.
+
+A value ``a`` computed now reproduces the reference value ``b`` when
+
+.. math::  |a - b| \le a_\mathrm{tol} + r_\mathrm{tol}\,|b| ,
+
+(``numpy.isclose``; two NaN agree).  A CSV table is compared column by column (same columns, same
+rows): for every numeric column the largest absolute and relative difference, for a text column
+the number of cells that differ.  A JSON record is flattened to its leaves (``a.b[2].c``) and compared
+leaf by leaf.  Keys that hold timings, dates, paths, hashes or versions are left out of the comparison
+(:data:`UNCOMPARED`): they are properties of the run, not of the result.
+
+:func:`compare_table` and :func:`compare_record` return plain records; :func:`tally` groups them by
+what they hold (cells, rings, designs, tables...) for the one-line verdict of ``make reproduce``.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import math
+import re
+from dataclasses import dataclass
+
+import numpy as np
+import pandas as pd
+
+#: a key (or CSV column) whose name matches this is a property of the run, not a result
+UNCOMPARED = re.compile(r"(^|_|\.)(time|times|timing|wall|seconds|elapsed|date|commit|sha|sha256|bytes|path|paths|"
+                        r"host|machine|version|versions|python|platform|log|how)(_|$|\.)|_s$|_s_stats$",
+                        re.IGNORECASE)
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """``|a - b| <= atol + rtol |b|`` (the ``reproduction`` section of the config)."""
+
+    rtol: float = 1e-6
+    atol: float = 1e-9
+
+    def close(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Element-wise: ``a`` reproduces ``b``."""
+        return np.isclose(a, b, rtol=self.rtol, atol=self.atol, equal_nan=True)
+
+
+def compared(name: str) -> bool:
+    """Whether a key or column called ``name`` is compared (not a timing, path, hash...)."""
+    return not UNCOMPARED.search(name)
+
+
+def _differences(a: np.ndarray, b: np.ndarray) -> tuple[float, float]:
+    """Largest ``|a - b|`` and largest ``|a - b| / |b|`` (0 where both agree exactly; NaN pairs agree)."""
+    both_nan = np.isnan(a) & np.isnan(b)
+    d = np.where(both_nan, 0.0, np.abs(a - b))
+    d = np.where(np.isnan(d), np.inf, d)
+    rel = np.divide(d, np.abs(b), out=np.where(d > 0, np.inf, 0.0), where=np.abs(b) > 0)
+    return (float(d.max()) if d.size else 0.0), (float(rel.max()) if rel.size else 0.0)
+
+
+def compare_table(computed: bytes, reference: bytes, tol: Tolerance) -> dict:
+    """Column-by-column comparison of two CSV tables: ``{"ok", "rows", "columns": {name: {...}}, "faults"}``."""
+    a, b = pd.read_csv(io.BytesIO(computed)), pd.read_csv(io.BytesIO(reference))
+    faults = []
+    if list(a.columns) != list(b.columns):
+        faults.append(f"columns differ: {sorted(set(a.columns) ^ set(b.columns))}")
+    if len(a) != len(b):
+        faults.append(f"{len(a)} rows against {len(b)} committed")
+    columns = {}
+    if not faults:
+        for c in a.columns:
+            if not compared(str(c)):
+                continue
+            x, y = a[c], b[c]
+            if x.dtype.kind in "fiub" and y.dtype.kind in "fiub":
+                xa, ya = x.to_numpy(float), y.to_numpy(float)
+                d_abs, d_rel = _differences(xa, ya)
+                ok = bool(tol.close(xa, ya).all())
+                columns[str(c)] = {"ok": ok, "max_abs_diff": d_abs, "max_rel_diff": d_rel}
+            else:
+                n = sum(_text(u) != _text(v) for u, v in zip(x, y))
+                columns[str(c)] = {"ok": n == 0, "cells_differing": n}
+    ok = not faults and all(v["ok"] for v in columns.values())
+    return {"ok": ok, "rows": int(len(a)), "columns": columns, "faults": faults}
+
+
+def leaves(data, prefix: str = "") -> dict:
+    """``{"a.b[2].c": value}``: the leaves of a JSON value, keys that are not compared left out."""
+    out = {}
+    if isinstance(data, dict):
+        for k, v in data.items():
+            if compared(str(k)):
+                out.update(leaves(v, f"{prefix}.{k}" if prefix else str(k)))
+    elif isinstance(data, list):
+        for i, v in enumerate(data):
+            out.update(leaves(v, f"{prefix}[{i}]"))
+    else:
+        out[prefix] = data
+    return out
+
+
+def _text(v) -> str:
+    """A table cell as text, a missing cell as the empty string (NaN never equals itself)."""
+    return "" if pd.isna(v) else str(v)
+
+
+def _number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def compare_record(computed: bytes, reference: bytes, tol: Tolerance) -> dict:
+    """Leaf-by-leaf comparison of two JSON records: ``{"ok", "leaves", "max_abs_diff", "max_rel_diff", "faults"}``
+    (at most 20 faults are listed, each ``key: computed vs committed``)."""
+    a, b = leaves(json.loads(computed)), leaves(json.loads(reference))
+    faults = [f"{k}: only in the {'computed' if k in a else 'committed'} record" for k in sorted(set(a) ^ set(b))]
+    d_abs = d_rel = 0.0
+    for k in sorted(set(a) & set(b)):
+        x, y = a[k], b[k]
+        if _number(x) and _number(y):
+            xa, ya = np.array([x], float), np.array([y], float)
+            da, dr = _differences(xa, ya)
+            d_abs, d_rel = max(d_abs, da), max(d_rel, dr)
+            if not tol.close(xa, ya)[0]:
+                faults.append(f"{k}: {x!r} vs {y!r}")
+        elif x != y and not (isinstance(x, float) and isinstance(y, float) and math.isnan(x) and math.isnan(y)):
+            faults.append(f"{k}: {str(x)[:60]!r} vs {str(y)[:60]!r}")
+    return {"ok": not faults, "leaves": len(a), "max_abs_diff": d_abs, "max_rel_diff": d_rel,
+            "faults": faults[:20], "n_faults": len(faults)}
+
+
+#: what a result file holds, by its folder under results/ (the verdict counts these)
+KINDS = {"cells": "cells", "rings": "rings", "strips": "strips", "supercell": "supercells",
+         "k_sensitivity": "k points", "designs": "designs", "tables": "tables"}
+
+
+def kind_of(relpath: str) -> tuple[str, str]:
+    """``(kind, unit)`` of a result file: ``designs/jar/summary.json`` is unit ``jar`` of kind ``designs``;
+    ``cells/cell_H0.500_d0.020.json`` is its own unit of kind ``cells``."""
+    parts = relpath.split("/")
+    kind = KINDS.get(parts[0], "other records")
+    unit = parts[1] if kind == "designs" and len(parts) > 2 else relpath
+    return kind, unit
+
+
+def tally(files: dict[str, dict]) -> dict[str, dict]:
+    """``{kind: {"reproduced": n, "total": m, "failed": [unit, ...]}}`` over the compared files: a unit (a
+    cell, a design...) is reproduced when every one of its files is."""
+    units: dict[str, dict[str, bool]] = {}
+    for rel, rec in files.items():
+        kind, unit = kind_of(rel)
+        units.setdefault(kind, {})
+        units[kind][unit] = units[kind].get(unit, True) and rec["ok"]
+    return {k: {"reproduced": sum(v.values()), "total": len(v), "failed": sorted(u for u, ok in v.items() if not ok)}
+            for k, v in units.items()}
+
+
+def verdict(counts: dict[str, dict]) -> str:
+    """``reproduced: 63/63 cells, 9/9 rings, 7/7 designs`` (kinds in the order of :data:`KINDS`)."""
+    order = list(KINDS.values()) + ["other records"]
+    parts = [f"{counts[k]['reproduced']}/{counts[k]['total']} {k}" for k in order if k in counts]
+    return "reproduced: " + ", ".join(parts) + " within tolerance"

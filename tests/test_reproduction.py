@@ -1,0 +1,161 @@
+"""The proof of reproduction (issue 15): the comparison, two runs from scratch, and a fresh clone's state.
+
+- the comparison of tables and records: tolerance, NaN, text columns, timing keys left out;
+- a tiny copy of the workflow (three order-1 cells and their table) run twice from scratch: the second
+  run reproduces the first within tolerance; a value edited by hand is reported with its file and column;
+- a fresh clone of this repository, after ``make state`` (part of ``make setup``), has nothing to do,
+  and a changed config value plans only the rules that read it.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from conftest import ROOT, copy_workflow
+from kirigami.checks.reproduction import Tolerance, compare_record, compare_table, compared, tally, verdict
+from kirigami.pipeline import reproduction
+
+TOL = Tolerance(rtol=1e-6, atol=1e-9)
+SNAKEMAKE = [sys.executable, "-m", "snakemake"]
+ENV = {**os.environ, "MKL_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+
+
+# --------------------------------------------------------------------------- the comparison
+
+
+def test_table_within_and_out_of_tolerance():
+    ref = b"H_over_L,eps_z,status\n0.5,0.1,ok\n1.0,,ok\n"
+    same = b"H_over_L,eps_z,status\n0.5,0.10000001,ok\n1.0,,ok\n"
+    off = b"H_over_L,eps_z,status\n0.5,0.11,ok\n1.0,,failed\n"
+    r = compare_table(same, ref, TOL)
+    assert r["ok"] and r["columns"]["eps_z"]["max_abs_diff"] == pytest.approx(1e-8)
+    r = compare_table(off, ref, TOL)
+    assert not r["ok"]
+    assert r["columns"]["eps_z"]["max_rel_diff"] == pytest.approx(0.1)
+    assert r["columns"]["status"] == {"ok": False, "cells_differing": 1}
+    assert r["columns"]["H_over_L"]["ok"]
+    assert not compare_table(b"a,b\n1,2\n", b"a,c\n1,2\n", TOL)["ok"]
+    assert not compare_table(b"a\n1\n", b"a\n1\n2\n", TOL)["ok"]
+
+
+def test_record_leaves_and_run_properties():
+    ref = {"eps_phi": 0.4, "rows": [{"H": 1.0}, {"H": 2.0}], "wall_time_s": 3.0, "target": {"path": "a.csv"},
+           "status": "converged"}
+    now = {"eps_phi": 0.4 + 1e-12, "rows": [{"H": 1.0}, {"H": 2.0}], "wall_time_s": 99.0,
+           "target": {"path": "/elsewhere/a.csv"}, "status": "converged"}
+    assert compare_record(json.dumps(now).encode(), json.dumps(ref).encode(), TOL)["ok"]
+    now["rows"][1]["H"] = 2.5
+    now["status"] = "failed"
+    r = compare_record(json.dumps(now).encode(), json.dumps(ref).encode(), TOL)
+    assert not r["ok"] and r["n_faults"] == 2
+    assert any(f.startswith("rows[1].H: 2.5 vs 2.0") for f in r["faults"])
+    assert not compared("wall_time_s") and not compared("fe_loop_s") and not compared("full_study_commit")
+    assert compared("eps_phi") and compared("shape_mismatch_mm") and compared("n_rows") and compared("objective")
+
+
+def test_tally_counts_units():
+    files = {"cells/a.json": {"ok": True}, "cells/b.json": {"ok": False}, "designs/jar/design.csv": {"ok": True},
+             "designs/jar/summary.json": {"ok": False}, "designs/hook/design.csv": {"ok": True},
+             "tables/ring.csv": {"ok": True}}
+    counts = tally(files)
+    assert counts["cells"] == {"reproduced": 1, "total": 2, "failed": ["cells/b.json"]}
+    assert counts["designs"] == {"reproduced": 1, "total": 2, "failed": ["jar"]}
+    assert verdict(counts) == "reproduced: 1/2 cells, 1/2 designs, 1/1 tables within tolerance"
+
+
+# --------------------------------------------------------------------------- two runs from scratch
+
+POINTS = [0.10, 0.14, 0.18]  # stiff, quick cells
+TINY = {"out_dir": "out", "mesh": {"order": 1, "size_slit_mm": 0.3, "size_panel_mm": 4.0, "size_hinge_mm": 0.3},
+        "cell_grid": {"H_over_L": [0.5], "delta1_over_L": POINTS, "fields_for": []}}
+
+
+def run_tiny(cwd: Path) -> None:
+    out = subprocess.run(SNAKEMAKE + ["-c2", "--configfile", "tiny.yaml", "--forceall", "-q", "--nocolor",
+                                      "out/tables/cell_strains.csv"], cwd=cwd, env=ENV, capture_output=True,
+                         text=True, timeout=600)
+    assert out.returncode == 0, out.stdout[-3000:] + out.stderr[-3000:]
+
+
+def test_two_runs_from_scratch_reproduce_and_an_edit_is_caught(tmp_path, capsys):
+    copy_workflow(tmp_path, TINY)
+    run_tiny(tmp_path)
+    shutil.copytree(tmp_path / "out", tmp_path / "first")
+    shutil.rmtree(tmp_path / "out")
+    run_tiny(tmp_path)
+    args = ["--results", str(tmp_path / "out"), "--reference-dir", str(tmp_path / "first"),
+            "--config", str(tmp_path / "config.yaml"), "--out", str(tmp_path / "report.json")]
+    assert reproduction.main(args) == 0
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert report["ok"] and report["counts"]["cells"] == {"reproduced": 3, "total": 3, "failed": []}
+    assert report["counts"]["tables"]["total"] == 1
+    assert "reproduced: 3/3 cells, 1/1 tables within tolerance" in capsys.readouterr().out
+
+    table = tmp_path / "first" / "tables" / "cell_strains.csv"  # a committed value edited by hand
+    text = table.read_text().splitlines()
+    head = text[0].split(",")
+    row = text[1].split(",")
+    col = head.index("eps_phi")
+    row[col] = repr(float(row[col]) * 1.01)
+    table.write_text("\n".join([text[0], ",".join(row), *text[2:]]) + "\n")
+    assert reproduction.main(args) == 1
+    printed = capsys.readouterr().out
+    assert "out of tolerance: tables/cell_strains.csv: column eps_phi" in printed
+    assert "NOT reproduced: 3/3 cells, 0/1 tables" in printed
+    report = json.loads((tmp_path / "report.json").read_text())
+    assert not report["files"]["tables/cell_strains.csv"]["columns"]["eps_phi"]["ok"]
+    assert report["files"]["tables/cell_strains.csv"]["columns"]["eps_z"]["ok"]
+
+
+# --------------------------------------------------------------------------- a fresh clone
+
+
+def planned(cwd: Path) -> list[tuple[str, str]]:
+    """``(rule, wildcards)`` of every job ``snakemake -n`` plans in ``cwd``."""
+    out = subprocess.run(SNAKEMAKE + ["-n", "--nocolor"], cwd=cwd, env=ENV, capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-3000:]
+    text = out.stdout + out.stderr
+    jobs = []
+    for block in re.split(r"\n(?=(?:local)?rule \w+:)", text):
+        m = re.match(r"(?:local)?rule (\w+):", block.strip())
+        if m:
+            w = re.search(r"^\s+wildcards: (.*)$", block, re.M)
+            jobs.append((m.group(1), w.group(1) if w else ""))
+    return jobs
+
+
+def test_fresh_clone_is_in_a_known_state(tmp_path):
+    clone = tmp_path / "clone"
+    subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True, timeout=300)
+    venv = Path(sys.prefix)
+    if not (venv / ".installed").exists():
+        pytest.skip("make state needs the project's .venv (made by make setup)")
+    out = subprocess.run(["make", "state", f"VENV={venv}"], cwd=clone, env=ENV, capture_output=True, text=True,
+                         timeout=600)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert planned(clone) == []
+    assert subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=clone, capture_output=True,
+                          text=True).stdout == ""  # marking current changes no tracked file
+
+    config = clone / "config.yaml"
+    text = config.read_text()
+    config.write_text(re.sub(r"(?m)^(  Jm_sensitivity: \[.*?)25\.0\]", r"\g<1>26.0]", text))
+    assert {r for r, _ in planned(clone)} == {"strip_calibration", "strip_gent", "provenance", "all"}
+
+    jar = re.sub(r"(?ms)^(  jar:\n(?:    .*\n)*?    rows: )10$", r"\g<1>11", text)
+    assert jar != text
+    config.write_text(jar)
+    jobs = planned(clone)
+    rules = {r for r, _ in jobs}
+    assert {"design", "column_check", "fe_loop", "jar_resolution"} <= rules
+    assert not rules & {"cell_point", "ring_point", "squash", "calabash", "balloon", "strip_calibration"}
+    names = {re.search(r"name=(\w+)", w).group(1) for _, w in jobs if "name=" in w}
+    assert names == {"jar"}, jobs
