@@ -132,3 +132,33 @@ def test_notebook_api(tmp_path, config_file, tables):
     rows = (tmp_path / "saved" / "design.csv").read_text()
     assert rows.count("\n") == 5
     assert json.loads((tmp_path / "saved" / "summary.json").read_text())["objective"] == pytest.approx(b.objective_mm)
+
+
+SQUASH = ROOT / "resources" / "targets" / "squash.csv"
+
+
+def test_removal_both_designs_a_bulb_and_neck(tmp_path, config_file, tables, capsys):
+    cell, ring = tables
+    rc = cli.main(["design", "--target", str(SQUASH), "--removal", "both", "--rows", "6", "--neck-rows", "8",
+                   "--n-phi", "16", "--out", str(tmp_path / "sq"), "--config", str(config_file), "--cell-table",
+                   str(cell), "--ring-table", str(ring), "--methods", "lbfgsb-multistart", "--name", "gourd"])
+    out = capsys.readouterr()
+    assert rc == 0, out.err
+    for f in ("design.csv", "design_first.csv", "design_joint.csv", "cut_pattern.svg", "shape.vtp", "summary.json",
+              "gourd.png"):
+        assert (tmp_path / "sq" / f).is_file(), f
+    summ = json.loads((tmp_path / "sq" / "summary.json").read_text())
+    assert summ["name"] == "gourd" and (summ["bulb_rows"], summ["neck_rows"], summ["n_phi"]) == (6, 8, 16)
+    mm = summ["mismatch_mm"]
+    assert f"{mm['improved']['silhouette_mm']:.3g} mm with strips and removed cells" in out.out
+
+
+@pytest.mark.parametrize("target, removal, words", [
+    (SQUASH, "none", "pass --removal both"), (SQUASH, "strips", "pass --removal both"),
+    (JAR, "both", "needs a bulb-and-neck target"), (JAR, "cells", "pass --removal both")])
+def test_removal_that_does_not_fit_the_target_is_refused(tmp_path, config_file, target, removal, words, capsys):
+    rc = cli.main(["design", "--target", str(target), "--removal", removal, "--out", str(tmp_path / "x"),
+                   "--config", str(config_file)])
+    err = capsys.readouterr().err
+    assert rc == 2 and words in err and err.count("\n") == 1
+    assert not (tmp_path / "x").exists()

@@ -150,7 +150,7 @@ def test_fresh_clone_is_in_a_known_state(tmp_path):
     config.write_text(re.sub(r"(?m)^(  Jm_sensitivity: \[.*?)25\.0\]", r"\g<1>26.0]", text))
     assert {r for r, _ in planned(clone)} == {"strip_calibration", "strip_gent", "provenance", "all"}
 
-    jar = re.sub(r"(?ms)^(  jar:\n(?:    .*\n)*?    rows: )10$", r"\g<1>11", text)
+    jar = re.sub(r"(?m)^(  jar:\n(?:    .*\n)*?    rows: )10\b", r"\g<1>11", text, count=1)
     assert jar != text
     config.write_text(jar)
     jobs = planned(clone)

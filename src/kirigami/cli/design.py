@@ -17,8 +17,10 @@ from kirigami.cli.arguments import bounded_int
 from kirigami.files import log_to
 from kirigami.pipeline.design import design_figure_files
 from kirigami.pipeline.fe_loop import fe_check_design
-from kirigami.pipeline.removal import strip_removal_design
-from kirigami.pipeline.request import RequestError, resolve_request, staged_design
+from kirigami.inputs import config as kconfig
+from kirigami.pipeline.removal import bulb_neck_design, strip_removal_design
+from kirigami.pipeline.request import (RequestError, default_config, existing_file, is_bulb_neck, resolve_request,
+                                       set_options, staged_design, table_path)
 
 FE_FILES = ("column_check.csv", "fe_column_check.csv", "fe_design.csv", "fe_loop.json")
 
@@ -47,9 +49,13 @@ def add_design_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--fe-check", action="store_true", dest="fe_check",
                    help="axisymmetric only: solve the design's column FE and close the design against it (the FE-true "
                         "loop; minutes: one column solve per iteration, config section fe_loop)")
-    p.add_argument("--removal", choices=["none", "strips"], default="none",
-                   help="strips: where the radius needs more hoop strain than the cells give, cut elastomer strips out "
-                        "of the rows (Eq. 8, the calabash's strategy of Fig. S19; axisymmetric only)")
+    p.add_argument("--removal", choices=["none", "strips", "cells", "both"], default="none",
+                   help="strips: a profile whose radius needs more hoop strain than the cells give gets elastomer strips "
+                        "cut out of those rows (Eq. 8, the calabash's strategy, Fig. S19); both: a bulb-and-neck target "
+                        "(columns part,x,z,r, like the squash) gets strips in the bulb and cells removed from the neck "
+                        "(the squash's strategy, Fig. 4c-d; --rows the bulb's rows, --neck-rows the neck's)")
+    p.add_argument("--neck-rows", type=bounded_int(1), dest="neck_rows",
+                   help="--removal both: the neck's rows (default: the config's removal.squash.neck_rows)")
     p.add_argument("--target-tolerance", type=float, dest="target_tolerance", metavar="MM",
                    help="simplify the target (Douglas-Peucker) to MM whatever its point count (default: the config's "
                         "targets.tolerance_mm, 0.05, applied to a target of more than targets.exact_up_to_points points "
@@ -63,6 +69,7 @@ def add_design_arguments(p: argparse.ArgumentParser) -> None:
                 "  kirigami design --target my_profile.csv --out my_design      (kind, rows and n_phi chosen for you)\n"
                 "  kirigami design --target my_profile.csv --kind axisymmetric --rows 10 --n-phi 25 --out jar_design\n"
                 "  kirigami design --target bottle.csv --removal strips --out bottle_design\n"
+                "  kirigami design --target squash.csv --removal both --rows 16 --neck-rows 23 --n-phi 16 --out squash\n"
                 "  kirigami design --target resources/targets/vase.svg --kind axisymmetric --rows 10 --n-phi 25 "
                 "--out vase_design\n"
                 "      (an SVG: one half of the silhouette, its axis a vertical line of the drawing or the path's\n"
@@ -84,10 +91,48 @@ def run_fe_check(request, out) -> None:
           f"mm, rms {s['fe_target_rms_mm']:.3g} mm: {out}/fe_design.csv")
 
 
-def run_design_command(args: argparse.Namespace) -> int:
-    """``kirigami design``: resolve the request, warn of what the tables cannot reach, design into ``--out``."""
+def run_bulb_neck(args: argparse.Namespace) -> int:
+    """``--removal both`` on a bulb-and-neck target: the squash strategy into ``--out``."""
+    cfg = kconfig.load(args.config or default_config())
+    target = existing_file(args.target, "target file")
+    cell = existing_file(table_path(args.cell_table, cfg, "cell"), "cell table (--cell-table)")
+    ring = existing_file(table_path(args.ring_table, cfg, "ring"), "ring table (--ring-table)")
+    set_options(cfg, args.methods, args.target_tolerance, args.smooth, args.scale)
+    sq = cfg["removal"]["squash"]
+    rows, n_phi = (args.rows or sq["bulb_rows"], args.neck_rows or sq["neck_rows"]), args.n_phi or sq["n_phi"]
+    name = args.name or target.stem
+    summ = bulb_neck_design(cfg, target, cell, ring, rows, n_phi, Path(args.out), name)
+    mm = summ["mismatch_mm"]
+    print(f"design {name}: {rows[0]} bulb rows + {rows[1]} neck rows x {n_phi} cells; silhouette mismatch "
+          f"{mm['first']['silhouette_mm']:.3g} mm without removal, {mm['improved']['silhouette_mm']:.3g} mm with strips "
+          f"and removed cells; outputs in {args.out}")
+    return 0
+
+
+def check_removal(args: argparse.Namespace, bulb_neck: bool) -> None:
+    """The ``--removal`` asked for fits the target (a profile: strips; a bulb-and-neck target: both)."""
+    if args.removal == "cells":
+        raise RequestError("--removal cells: removed cells narrow the neck of a bulb-and-neck target, always with strips "
+                           "in its bulb (the squash of Fig. 4c-d); pass --removal both")
+    if bulb_neck and args.removal != "both":
+        raise RequestError(f"target {args.target} is a bulb and a neck (columns part,x,z,r): it is designed with its "
+                           "removal (the squash's strategy); pass --removal both")
+    if not bulb_neck and args.removal == "both":
+        raise RequestError("--removal both needs a bulb-and-neck target (columns part,x,z,r, like "
+                           "resources/targets/squash.csv); for a profile pass --removal strips")
     if args.removal != "none" and args.kind == "path":
         raise RequestError("--removal strips: strips widen the hoop strain of an axisymmetric design; a path has none")
+    if args.removal != "none" and args.fe_check:
+        raise RequestError("--fe-check with --removal: the command's FE-true loop closes plain Eq. 1 designs; the "
+                           "workflow's fe_loop rule closes the squash and calabash")
+
+
+def run_design_command(args: argparse.Namespace) -> int:
+    """``kirigami design``: resolve the request, warn of what the tables cannot reach, design into ``--out``."""
+    bulb_neck = is_bulb_neck(existing_file(args.target, "target file"))
+    check_removal(args, bulb_neck)
+    if bulb_neck:
+        return run_bulb_neck(args)
     request = resolve_request(args.target, kind=args.kind, rows=args.rows, n_phi=args.n_phi, config=args.config,
                               cell_table=args.cell_table, ring_table=args.ring_table, name=args.name,
                               methods=args.methods, target_tolerance=args.target_tolerance, smooth=args.smooth,

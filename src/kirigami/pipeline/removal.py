@@ -47,12 +47,12 @@ def strip_input(smk, cfg: dict, paths: dict[str, str]) -> StripTable | None:
     return load_strip_table(paths["strip_table"])
 
 
-def squash(smk) -> None:
-    """The squash's designs: rows (improved, first, joint), cut patterns, shapes, summary, figure record."""
-    cfg, out = smk.params.cfg, smk.output
-    paths = {k: str(smk.input[k]) for k in ("target", "cell_table", "ring_table")}
+def squash_files(cfg: dict, paths: dict[str, str], strips: StripTable | None, out) -> dict:
+    """The squash strategy's designs (bulb by Eq. 1 with strips, neck by Eq. 4 with removed cells, joint,
+    constant ``w_e``) on the bulb-and-neck target ``paths["target"]`` with ``removal.squash``'s rows, and
+    their files ``out.design``, ``.first``, ``.joint``, ``.pattern``, ``.pattern_first``, ``.shape``,
+    ``.shape_first``, ``.summary``, ``.figure`` (the rule's outputs, or a ``kirigami design`` folder)."""
     ring = load_ring_table(paths["ring_table"], cfg["ring"]["H_over_L"], cfg["ring"]["stiff_delta1_over_L"])
-    strips = strip_input(smk, cfg, paths)
     d = design_squash(cfg, load_squash_target(paths["target"]), load_cell_table(paths["cell_table"]), ring, strips)
     geometry, ring_settings = Geometry.from_config(cfg["geometry"]), RingSettings.from_config(cfg["ring"])
     improved, first, joint = (squash_layout(d, k, geometry, ring_settings) for k in ("improved", "first", "joint"))
@@ -64,10 +64,19 @@ def squash(smk) -> None:
     write_svg(first.sheet, out.pattern_first, title="kirigami sheet of the squash, first design")
     save_polydata(squash_mesh(d.shapes["improved"]), out.shape)
     save_polydata(squash_mesh(d.shapes["first"]), out.shape_first)
-    write_json(out.summary, squash_summary(d, cfg, paths, improved, n_slits))
+    summ = squash_summary(d, cfg, paths, improved, n_slits)
+    write_json(out.summary, summ)
     write_json(out.figure, squash_figure_record(d, cfg["removal"]["constant_w_e_mm"]))
     log.info("squash: silhouette mismatch first %.3f mm, strips only %.3f, strips + cells %.3f, joint %.3f, "
              "constant w_e %.3f", *(d.mismatch[k]["silhouette_mm"] for k in SHAPES if k != "joint_strips_only"))
+    return summ
+
+
+def squash(smk) -> None:
+    """The squash's designs: rows (improved, first, joint), cut patterns, shapes, summary, figure record."""
+    cfg = smk.params.cfg
+    paths = {k: str(smk.input[k]) for k in ("target", "cell_table", "ring_table")}
+    squash_files(cfg, paths, strip_input(smk, cfg, paths), smk.output)
 
 
 def calabash_files(cfg: dict, paths: dict[str, str], strips: StripTable | None, out, name: str = "calabash") -> dict:
@@ -96,20 +105,43 @@ def calabash(smk) -> None:
     calabash_files(cfg, paths, strip_input(smk, cfg, paths), smk.output)
 
 
+def _stage_files(stage: Path, names: dict[str, str]) -> SimpleNamespace:
+    return SimpleNamespace(**{k: stage / f for k, f in names.items()})
+
+
 def strip_removal_design(request: DesignRequest, out) -> dict:
-    """``kirigami design --removal strips``: the calabash strategy on the request's target, rows and cells around
+    """``kirigami design --removal strips``: the calabash strategy on the request's profile, rows and cells around
     (Eq. 8 strips), its files and figure written into ``out`` atomically; the summary."""
     cfg = copy.deepcopy(request.cfg)
     cfg["removal"]["calabash"] = {"target": str(request.target), "rows": request.rows, "n_phi": request.n_phi}
     paths = {"target": str(request.target), "cell_table": str(request.cell)}
     with staged(out, request.name) as stage:
-        files = SimpleNamespace(**{k: stage / f for k, f in (("design", "design.csv"), ("first", "design_first.csv"),
-                                                             ("pattern", "cut_pattern.svg"), ("shape", "shape.vtp"),
-                                                             ("summary", "summary.json"), ("figure", "figure.json"))})
+        files = _stage_files(stage, {"design": "design.csv", "first": "design_first.csv", "pattern": "cut_pattern.svg",
+                                     "shape": "shape.vtp", "summary": "summary.json", "figure": "figure.json"})
         summ = calabash_files(cfg, paths, None, files, name=request.name)
         rec = json.loads(files.figure.read_text())
         save_figure(plot_calabash(load_target(paths["target"], "axisymmetric"), rec, None),
                     stage / f"{request.name}.png", stage / f"{request.name}.pdf")
+    return summ
+
+
+def bulb_neck_design(cfg: dict, target: Path, cell: Path, ring: Path, rows: tuple[int, int], n_phi: int, out,
+                     name: str) -> dict:
+    """``kirigami design --removal both`` on a bulb-and-neck target (``part,x,z,r``): the squash strategy
+    (strips in the bulb's rows, cells removed from the neck's) with ``rows = (bulb, neck)``, its files and
+    figure written into ``out`` atomically; the summary."""
+    cfg = copy.deepcopy(cfg)
+    cfg["removal"]["squash"] = {"target": str(target), "bulb_rows": rows[0], "neck_rows": rows[1], "n_phi": n_phi}
+    paths = {"target": str(target), "cell_table": str(cell), "ring_table": str(ring)}
+    with staged(out, name) as stage:
+        files = _stage_files(stage, {"design": "design.csv", "first": "design_first.csv", "joint": "design_joint.csv",
+                                     "pattern": "cut_pattern.svg", "pattern_first": "cut_pattern_first.svg",
+                                     "shape": "shape.vtp", "shape_first": "shape_first.vtp",
+                                     "summary": "summary.json", "figure": "figure.json"})
+        summ = squash_files(cfg, paths, None, files)
+        summ["name"] = name
+        write_json(files.summary, summ)
+        save_figure(squash_figure_of(files.figure, target, None), stage / f"{name}.png", stage / f"{name}.pdf")
     return summ
 
 
@@ -146,14 +178,18 @@ def strip_table(smk) -> None:
     log.info("strip table: %d points, eps_phi %.3f to %.3f", len(frame), frame["eps_phi"].min(), frame["eps_phi"].max())
 
 
-def squash_figure(smk) -> None:
-    """Target vs the first, improved and joint squash designs and the S16 bulbs (Fig. 4c-d, S16)."""
-    rec = json.loads(Path(smk.input.figure).read_text())
+def squash_figure_of(figure_json, target, fe: dict | None):
+    """The squash figure (:func:`~kirigami.plots.removal.plot_squash`) from its figure record and target file."""
+    rec = json.loads(Path(figure_json).read_text())
     shapes_ = {k: SquashShape.from_record(v) for k, v in rec["shapes"].items()}
     bulbs = {"per-row $w_e$": rec["bulbs"]["per_row"],
              f"constant $w_e$ = {rec['constant_w_e_mm']:g} mm": rec["bulbs"]["constant"]}
-    fig = plot_squash(load_squash_target(smk.input.target), shapes_, rec["mismatch_mm"], rec["R_mm"], bulbs,
-                      fe_records(list(smk.input.get("fe", [])) or None))
+    return plot_squash(load_squash_target(target), shapes_, rec["mismatch_mm"], rec["R_mm"], bulbs, fe)
+
+
+def squash_figure(smk) -> None:
+    """Target vs the first, improved and joint squash designs and the S16 bulbs (Fig. 4c-d, S16)."""
+    fig = squash_figure_of(smk.input.figure, smk.input.target, fe_records(list(smk.input.get("fe", [])) or None))
     save_figure(fig, smk.output.png, smk.output.pdf)
 
 

@@ -63,20 +63,30 @@ def existing_file(path: str | Path, what: str) -> Path:
     return p
 
 
+def header_names(target: Path) -> set[str]:
+    """The column names of a CSV target's first line that is not a comment (lower case)."""
+    with open(target, errors="replace") as f:
+        header = next((line for line in f if line.strip() and not line.lstrip().startswith("#")), "")
+    return {c.strip().lower() for c in header.split(",") if c.strip()}
+
+
+def is_bulb_neck(target: Path) -> bool:
+    """A bulb-and-neck target (``part,x,z,r``, the squash's format: :func:`~kirigami.inputs.targets.load_squash_target`)."""
+    return target.suffix.lower() == ".csv" and {"part", "x", "z", "r"} <= header_names(target)
+
+
 def infer_kind(target: Path) -> str:
     """``axisymmetric`` for a CSV with an ``r`` column, ``path`` for one with ``x`` (both with ``z``)."""
     if target.suffix.lower() == ".svg":
         raise RequestError(f"--kind: an SVG drawing ({target}) may be a silhouette or a centre line: pass --kind "
                            "axisymmetric or --kind path")
-    with open(target, errors="replace") as f:
-        header = next((line for line in f if line.strip() and not line.lstrip().startswith("#")), "")
-    names = {c.strip().lower() for c in header.split(",")}
+    names = header_names(target)
     if {"r", "z"} <= names:
         return "axisymmetric"
     if {"x", "z"} <= names:
         return "path"
-    raise RequestError(f"--kind not given and target {target} has columns {header.strip()!r}: expected 'r,z' "
-                       "(axisymmetric) or 'x,z' (path); pass --kind")
+    raise RequestError(f"--kind not given and target {target} has columns {','.join(sorted(names)) or 'none'}: "
+                       "expected 'r,z' (axisymmetric) or 'x,z' (path); pass --kind")
 
 
 def set_options(cfg: dict, methods: str | list[str] | None, target_tolerance: float | None, smooth: float | None,
