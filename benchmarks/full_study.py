@@ -39,6 +39,7 @@ def main(workdir: str | None = None) -> dict:
         shutil.copy2(report, ROOT / "results" / "reproduction.json")
     job_s = sum(float(pd.read_csv(f, sep="\t")["s"].iloc[-1]) for f in (clone / "results" / "benchmarks").rglob("*.tsv"))
     out = {"full_study_s": t2 - t1, "full_study_s_stats": summary([t2 - t1]), "reproduce_setup_s": t1 - t0,
+           "reproduce_setup_s_stats": summary([t1 - t0]),
            "full_study_ok": done.returncode == 0, "full_study_commit": commit, "full_study_reproduced": verdict,
            "study_job_minutes": job_s / 60,
            "full_study_how": "fresh clone of HEAD, make setup, then make reproduce (snakemake -c2 --forceall and the "
