@@ -8,9 +8,8 @@ STAMP   := $(VENV)/.installed
 SMOKE   := smoke_out
 # A fresh checkout's files all get the checkout time, so Snakemake would see some committed results as
 # older than their inputs, and it has no record of the params and code that made them.  `make setup`
-# declares the committed results current once, on a clean checkout that has no Snakemake records yet:
-# `snakemake --touch --forceall` marks every output up to date in the DAG's order and records its
-# params, code and inputs (about 20 s; nothing is recomputed).  `make reproduce` then checks that claim.
+# declares the committed results current once (workflow/mark_current.sh: on a clean checkout with no
+# Snakemake records yet, `snakemake --touch --forceall`); `make reproduce` then checks that claim.
 STATE   := .snakemake/kirigami-known-state
 
 .PHONY: setup state reproduce test bench clean-smoke
@@ -29,16 +28,7 @@ setup: $(STAMP) $(STATE)
 state: $(STATE)
 
 $(STATE): | $(STAMP)
-	@if [ -d .snakemake/metadata ] && [ -n "$$(ls -A .snakemake/metadata)" ]; then \
-	  echo "make setup: Snakemake records exist here already; the results' state is left as it is"; \
-	elif [ -n "$$(git status --porcelain --untracked-files=no -- . 2>/dev/null)" ]; then \
-	  echo "make setup: tracked files are modified; not marking the committed results current (snakemake decides)"; \
-	  exit 0; \
-	else \
-	  echo "make setup: marking the committed results current (snakemake --touch --forceall; nothing recomputed)"; \
-	  $(VENV)/bin/snakemake --touch --forceall -c1 -q > /dev/null; \
-	fi
-	@mkdir -p .snakemake && touch $(STATE)
+	@SNAKEMAKE=$(VENV)/bin/snakemake sh workflow/mark_current.sh
 
 .PHONY: constraints
 constraints:

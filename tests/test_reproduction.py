@@ -3,7 +3,7 @@
 - the comparison of tables and records: tolerance, NaN, text columns, timing keys left out;
 - a tiny copy of the workflow (three order-1 cells and their table) run twice from scratch: the second
   run reproduces the first within tolerance; a value edited by hand is reported with its file and column;
-- a fresh clone of this repository, after ``make state`` (part of ``make setup``), has nothing to do,
+- a fresh clone of this repository, after ``workflow/mark_current.sh`` (the step of ``make setup``), has nothing to do,
   and a changed config value plans only the rules that read it.
 """
 
@@ -135,12 +135,13 @@ def planned(cwd: Path) -> list[tuple[str, str]]:
 def test_fresh_clone_is_in_a_known_state(tmp_path):
     clone = tmp_path / "clone"
     subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True, timeout=300)
-    venv = Path(sys.prefix)
-    if not (venv / ".installed").exists():
-        pytest.skip("make state needs the project's .venv (made by make setup)")
-    out = subprocess.run(["make", "state", f"VENV={venv}"], cwd=clone, env=ENV, capture_output=True, text=True,
-                         timeout=600)
+    # the step of make setup, with the running environment's snakemake; not `make state`, whose install
+    # rule would see the clone's newer pyproject.toml and reinstall this environment from the clone
+    snakemake = Path(sys.executable).with_name("snakemake")
+    out = subprocess.run(["sh", "workflow/mark_current.sh"], cwd=clone, env={**ENV, "SNAKEMAKE": str(snakemake)},
+                         capture_output=True, text=True, timeout=600)
     assert out.returncode == 0, out.stdout + out.stderr
+    assert "marking the committed results current" in out.stdout
     assert planned(clone) == []
     assert subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=clone, capture_output=True,
                           text=True).stdout == ""  # marking current changes no tracked file

@@ -22,9 +22,15 @@ import pandas as pd  # noqa: E402
 
 
 def _objectives_text(summary: dict) -> str:
-    return "\n".join(f"{k}{' (kept)' if k == summary['best'] else ''}: {obj:.4g} mm, "
-                      f"{summary['evaluations'][k]} evals, {summary['wall_time_s'][k]:.1f} s"
-                      for k, obj in summary["objectives"].items())
+    """One line per optimiser run, the best marked; and the kept design's objective when a smoothness or
+    turning term moved it off the best run's optimum."""
+    lines = [f"{k}{' (best)' if k == summary['best'] else ''}: {obj:.4g} mm, "
+             f"{summary['evaluations'][k]} evals, {summary['wall_time_s'][k]:.1f} s"
+             for k, obj in summary["objectives"].items()]
+    kept, best = summary.get("objective"), summary["objectives"].get(summary["best"])
+    if kept is not None and best is not None and abs(kept - best) > 1e-9 * max(1.0, abs(best)):
+        lines.append(f"kept design (regularised from the best): {kept:.4g} mm")
+    return "\n".join(lines)
 
 
 def profile_axes(ax, R: float) -> None:
