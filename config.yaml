@@ -119,7 +119,7 @@ designs:                    # inverse design (Eqs. 1-6): rules design (one per n
 
 targets:                    # how a design's target is read (inputs/targets.py TargetSettings; docs/model.md)
   tolerance_mm: 0.05        # Douglas-Peucker tolerance of a dense CSV, a drawing (.svg) or a smoothed target
-  exact_up_to_points: 500   # a CSV of at most this many points is used as written (the study's: 57 to 135)
+  exact_up_to_points: 500   # a CSV of at most this many points is used as written (the study's: 57 to 145)
   smooth_mm: 0.0            # Gaussian smoothing width (sigma) of a digitised target's jitter; 0: none
 
 balloons:                   # Fig. 1e-g: 20 x 8 balloons predicted from the tables (rule balloon), no optimisation

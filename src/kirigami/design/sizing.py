@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from kirigami.design.summary import length_reach
-from kirigami.inputs.tables import CellTable, RingTable
+from kirigami.inputs.tables import CellTable, RingTable, cells_around_range
 from kirigami.inputs.targets import Target
 
 
@@ -68,8 +68,7 @@ def suggest_sizing(target: Target, L: float, cells: CellTable | None = None, rin
         ep = cells.eps_phi[ok]
         h = (cells.H_over_L[:, None] * L * (1 + cells.eps_z))[ok]
         r = target.points[:, 0]
-        n_lo = math.ceil(2 * math.pi * r.max() / (L * (1 + ep.max())) - 1e-9)
-        n_hi = math.floor(2 * math.pi * r.min() / (L * (1 + ep.min())) + 1e-9)
+        n_lo, n_hi = cells_around_range(float(r.min()), float(r.max()), float(ep.min()), float(ep.max()), L)
         e_mid = 0.5 * (ep.min() + ep.max())
         n_mid = max(3, round(2 * math.pi * float(np.mean(r)) / (L * (1 + e_mid))))
         n_range = (max(3, n_lo), n_hi) if max(3, n_lo) <= n_hi else None

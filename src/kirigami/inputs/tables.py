@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import hashlib
 import logging
+import math
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -325,3 +326,10 @@ def load_ring_table(path: str | Path, H_over_L: float, stiff_delta1_over_L: floa
         log.warning("ring table %s: point(s) delta1/L = %s did not converge and are excluded (no interpolation "
                     "across them)", path, ", ".join(f"{x:g}" for x in table.failed_points))
     return table
+
+
+def cells_around_range(r_min: float, r_max: float, eps_phi_min: float, eps_phi_max: float, L: float) -> tuple[int, int]:
+    """The ``n_phi`` whose radii ``R (1 + eps_phi)``, ``R = n_phi L / 2 pi``, cover ``[r_min, r_max]``:
+    ``2 pi r_max / (L (1 + eps_phi_max)) <= n_phi <= 2 pi r_min / (L (1 + eps_phi_min))`` (empty when lo > hi)."""
+    return (math.ceil(2 * math.pi * r_max / (L * (1 + eps_phi_max)) - 1e-9),
+            math.floor(2 * math.pi * r_min / (L * (1 + eps_phi_min)) + 1e-9))

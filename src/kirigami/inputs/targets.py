@@ -31,6 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from kirigami.inputs.resample import ResampleError, prepare
+from kirigami.inputs.tables import cells_around_range
 from kirigami.inputs.svg_target import SvgTargetError, read_svg_target
 
 KINDS = ("axisymmetric", "path")
@@ -264,8 +265,7 @@ def check_reach(target: Target, *, radius: tuple[float, float] | None = None,
         hint = ""
         if R is not None and L is not None and R > 0:
             e_lo, e_hi = lo / R - 1.0, hi / R - 1.0
-            R_lo, R_hi = r.max() / (1.0 + e_hi), r.min() / (1.0 + e_lo)
-            n_lo, n_hi = math.ceil(2 * math.pi * R_lo / L), math.floor(2 * math.pi * R_hi / L)
+            n_lo, n_hi = cells_around_range(float(r.min()), float(r.max()), e_lo, e_hi, L)
             hint = (f"; n_phi in [{n_lo}, {n_hi}] would cover the whole profile" if n_lo <= n_hi else
                     f"; no n_phi covers it all: r_max / r_min = {r.max() / r.min():.3g} exceeds what the cells "
                     f"allow, (1 + eps_phi_max) / (1 + eps_phi_min) = {(1 + e_hi) / (1 + e_lo):.3g} (scale the "

@@ -28,8 +28,8 @@ from kirigami.design.designs import Design, build_design
 from kirigami.design.summary import summary
 from kirigami.geometry.cut_file import write_svg
 from kirigami.plots.design import plot_design
-from kirigami.pipeline.design import design_figure_files, design_shape, save_polydata, write_design
-from kirigami.pipeline.request import DesignRequest, resolve_request, staged
+from kirigami.pipeline.design import design_shape, save_polydata
+from kirigami.pipeline.request import DesignRequest, resolve_request, save_design
 
 
 @dataclass
@@ -72,16 +72,12 @@ class BalloonDesign:
     def save(self, folder: str | Path) -> Path:
         """Every file ``kirigami design`` writes (``design.csv``, ``summary.json``, ``cut_pattern.svg``,
         ``shape.vtp``, the figure), into ``folder`` atomically; the folder."""
-        r = self.request
-        with staged(folder, r.name) as stage:
-            write_design(self.design, r.spec, r.inputs(), stage, "summary.json")
-            design_figure_files(r.name, stage / "design.csv", stage / "summary.json", stage / f"{r.name}.png",
-                                stage / f"{r.name}.pdf")
+        save_design(self.request, self.design, Path(folder))
         return Path(folder)
 
     def figure(self):
         """The design figure: target against prediction, and the rows (a matplotlib Figure)."""
-        return plot_design(self.request.name, self.table, self.record, self.request.inputs().target)
+        return plot_design(self.request.name, self.table, self.record, self.request.loaded.target)
 
     def _figure_bytes(self, fmt: str) -> bytes:
         fig = self.figure()
@@ -109,6 +105,6 @@ def design_balloon(target: str | Path, kind: str | None = None, rows: int | None
     ``methods``, ``target_tolerance``, ``smooth``, ``scale``).  Raises the same errors, with the same
     messages, as ``kirigami design``; the choices made for the user are in ``.request.notes``."""
     request = resolve_request(target, kind=kind, rows=rows, n_phi=n_phi, **options)
-    spec, inputs = request.spec, request.inputs()
-    design = build_design(spec, inputs.target, inputs.cells, inputs.ring)
-    return BalloonDesign(request, design, summary(design, spec, inputs.target, inputs.tables))
+    t = request.loaded
+    design = build_design(request.spec, t.target, t.cells, t.ring)
+    return BalloonDesign(request, design, summary(design, request.spec, t.target, t.tables))

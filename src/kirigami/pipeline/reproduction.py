@@ -45,7 +45,8 @@ class GitReference:
     """The results committed at ``rev`` (``git ls-tree`` / ``git show``), read from the repository of ``results``."""
 
     def __init__(self, results: Path, rev: str = "HEAD"):
-        self.cwd, self.rev = Path(results).resolve(), rev
+        self.rev = rev
+        self.cwd = Path(results).resolve()          # git runs here once, to find the repository's top
         self.cwd = Path(self._git("rev-parse", "--show-toplevel").decode().strip())
         self.prefix = Path(results).resolve().relative_to(self.cwd).as_posix()
         self.commit = self._git("rev-parse", rev).decode().strip()

@@ -22,15 +22,16 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from kirigami.design.designs import Design
+from kirigami.design.designs import Design, build_design
 from kirigami.design.optimisers import METHODS
 from kirigami.design.settings import DesignSpec
 from kirigami.design.sizing import Sizing, suggest_sizing
+from kirigami.files import log
 from kirigami.inputs import config as kconfig
 from kirigami.inputs.config import ROOT
 from kirigami.inputs.packaged import TABLES, packaged_config, packaged_table
-from kirigami.pipeline.design import (DesignInputs, design_figure_files, design_files, design_warnings,
-                                      load_design_inputs)
+from kirigami.pipeline.design import (DesignInputs, design_figure_files, design_warnings, load_design_inputs,
+                                      write_design)
 
 KINDS = ("axisymmetric", "path")
 
@@ -110,7 +111,8 @@ def set_options(cfg: dict, methods: str | list[str] | None, target_tolerance: fl
 
 @dataclass
 class DesignRequest:
-    """A design request with every choice made: what :func:`staged_design` and the notebook API run."""
+    """A design request with every choice made, its target and tables read once: what :func:`staged_design`
+    and the notebook API run."""
 
     name: str
     kind: str
@@ -121,19 +123,13 @@ class DesignRequest:
     rows: int
     n_phi: int
     sizing: Sizing
+    spec: DesignSpec
+    loaded: DesignInputs                              # the target and tables as read
     notes: list[str] = field(default_factory=list)   # the choices made for the user, in words
-
-    @property
-    def spec(self) -> DesignSpec:
-        return DesignSpec.from_config(self.name, self.kind, self.rows, self.n_phi, self.cfg)
-
-    def inputs(self) -> DesignInputs:
-        """The target and tables, read."""
-        return load_design_inputs(self.spec, self.target, self.cell, self.ring)
 
     def warnings(self) -> list[str]:
         """What the tables cannot reach of the target, with the sizes that would (none when all is in reach)."""
-        out = design_warnings(self.spec, self.inputs())
+        out = design_warnings(self.spec, self.loaded)
         if out:
             s = self.sizing
             out.append(f"{s.describe(self.kind)} (e.g. --rows {s.rows} --n-phi {s.n_phi})")
@@ -168,13 +164,17 @@ def resolve_request(target: str | Path, *, kind: str | None = None, rows: int | 
                          n_phi, n_ring)
     set_options(cfg, methods, target_tolerance, smooth, scale)
     name = name or target.stem
+    # how the target and tables are read does not depend on the counts: read them once, with a probe's spec
     probe = DesignSpec.from_config(name, kind, rows or 1, n_phi or n_ring, cfg)
     inputs = load_design_inputs(probe, target, cell, ring)
     sizing = suggest_sizing(inputs.target, probe.L, inputs.cells, inputs.ring, n_ring)
     chosen = {"rows": rows or sizing.rows, "n_phi": n_phi or sizing.n_phi}
     missing = [f"--{k.replace('_', '-')} {chosen[k]}" for k, given in (("rows", rows), ("n_phi", n_phi)) if given is None]
     notes = [f"{sizing.describe(kind)}; using {' '.join(missing)}"] if missing else []
-    return DesignRequest(name, kind, target, cell, ring, cfg, chosen["rows"], chosen["n_phi"], sizing, notes)
+    spec = DesignSpec.from_config(name, kind, chosen["rows"], chosen["n_phi"], cfg)
+    spec.check()
+    return DesignRequest(name, kind, target, cell, ring, cfg, chosen["rows"], chosen["n_phi"], sizing, spec, inputs,
+                         notes)
 
 
 @contextmanager
@@ -194,12 +194,21 @@ def staged(out: Path, name: str):
         shutil.rmtree(stage, ignore_errors=True)
 
 
+def save_design(request: DesignRequest, design: Design, out: Path) -> None:
+    """The files of ``design`` (:func:`~kirigami.pipeline.design.write_design`: rows, summary, cut file, shape;
+    and the figure) written into ``out`` atomically (:func:`staged`)."""
+    name = request.name
+    with staged(out, name) as stage:
+        write_design(design, request.spec, request.loaded, stage, "summary.json")
+        design_figure_files(name, stage / "design.csv", stage / "summary.json", stage / f"{name}.png",
+                            stage / f"{name}.pdf")
+    log.info("design %s: kept %s, objective %.6g mm; written to %s", name, design.best, design.objective, out)
+
+
 def staged_design(request: DesignRequest, out: Path) -> Design:
-    """The design of ``request`` and its files (:func:`~kirigami.pipeline.design.design_files`, the figure)
-    written into ``out`` atomically (:func:`staged`)."""
-    spec = request.spec
-    with staged(out, spec.name) as stage:
-        design = design_files(spec, request.target, request.cell, request.ring, stage, "summary.json")
-        design_figure_files(spec.name, stage / "design.csv", stage / "summary.json", stage / f"{spec.name}.png",
-                            stage / f"{spec.name}.pdf")
+    """The design of ``request`` (its target and tables as read), and its files written into ``out``
+    (:func:`save_design`)."""
+    t = request.loaded
+    design = build_design(request.spec, t.target, t.cells, t.ring)
+    save_design(request, design, out)
     return design
