@@ -19,6 +19,7 @@ include: "workflow/rules/strip.smk"
 include: "workflow/rules/design.smk"
 include: "workflow/rules/removal.smk"
 include: "workflow/rules/column.smk"
+include: "workflow/rules/path_check.smk"
 include: "workflow/rules/export.smk"
 include: "workflow/rules/render.smk"
 

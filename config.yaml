@@ -41,6 +41,7 @@ mesh_convergence:           # strains against all mesh sizes scaled by a factor 
 solver:
   linear_solver: auto       # auto (pardiso if installed, else superlu) | pardiso | superlu
   newton_rtol: 1.0e-8       # on the residual norm relative to the load's
+  path_rtol: 1.0e-5         # the same, for a load step short of the full load (a way to the next step only)
   newton_max_iter: 25
   load_steps: 1             # initial number of equal load increments (the ramp cuts back on failure)
   min_load_increment: 1.0e-4  # cut-back floor, as a fraction of Pbar
@@ -170,11 +171,11 @@ removal:                    # removal strategies (Fig. 4c-d, S15-S16, S19): rule
 column:                     # FE check of the axisymmetric designs (DESIGN.md section 8): rules column_check, superposition_figure
   designs: [jar, squash, calabash]  # designs checked: axisymmetric ones of designs, or removal.squash (its bulb) / removal.calabash
   row_ranges: {}            # optional name: [first, stop) rows of a design to stack (e.g. squash: [0, 16], its bulb)
-  mesh_factor: 1.0          # the column's mesh sizes = this x the cell's (mesh.size_*_mm)
+  mesh_factor: 2.0          # the column's mesh sizes = this x the cell's (mesh.size_*_mm); 2: rows within 0.2 mm of 1 (docs/model.md section 8)
   top: flat                 # flat: a cap on the top edge, one axial displacement, free to move; free: no condition
   reference_cells: true     # also solve each row as a periodic cell on the column's mesh (superposition without table interpolation)
   load_steps: 8             # the column follows the load path: its first increments (solver.load_steps is the cells')
-  mesh_factors: {squash: 2.0, calabash: 2.0}  # per design, a mesh_factor replacing the one above (e.g. calabash: 2.0: 20 rows x 2 cells)
+  mesh_factors: {}          # per design, a mesh_factor replacing the one above (e.g. calabash: 1.5)
 
 fe_loop:                    # FE-true designs (rule fe_loop): correct each checked design's rows by its column FE, redesign
   max_iterations: 3         # column solves after the check's (each one the column's cost)
@@ -183,6 +184,17 @@ fe_loop:                    # FE-true designs (rule fe_loop): correct each check
   min_improvement: 0.05     # stop when the rms falls by less than 5 %
   relaxation: 1.0           # fraction of each new correction taken
   goals: {squash: [2.0, 1.0], calabash: [2.0, 1.0]}  # per design, [max, rms] (mm) replacing the two goals above
+
+path_check:                 # FE check of the path designs (issue 19): rules path_check_mesh, path_check, path_check_figure
+  segments:                 # per design, named rows [first, stop) of its design.csv stacked in one ring column
+    hook: {transition: [10, 14], curl: [30, 33]}   # straight rows 10-11 into the curl (row 12 the first ring); a piece of the curl
+    squash: {neck_transition: [19, 22]}            # the neck's straight row 19 into its curl (rows 20-21), 16 cells around
+  bulk: {hook: curl}        # the ring rows outside every segment take this segment's mean FE-to-table ratio (the whole hook's end)
+  mesh_factor: 2.0          # the ring columns' mesh = 2 x the cell's sizes (tables/path_check_mesh.json: the ring's turning 1.4 % off)
+  load_steps: 1             # the ramp's first increment (it cuts back on failure)
+  reference_delta1_over_L: 0.02  # the ring solved on the check's mesh, its error divided out of the FE values
+  correct: {hook: transition}  # the junction redesigned for the turning the ring column adds (one more segment solve) ...
+  correct_above_mm: 2.0     # ... when the whole design's end is more than this off its own prediction
 
 reproduction:               # make reproduce: a recomputed value reproduces the committed one when |a - b| <= atol + rtol |b|
   rtol: 1.0e-6

@@ -80,6 +80,17 @@ column:
   load_steps: 8
   mesh_factors: {}
 
+path_check:                 # short ring columns on the smoke mesh (about 40 s in all); every key of config.yaml's named (they merge)
+  segments:
+    hook: {transition: [0, 2], curl: [2, 3]}
+    squash: {neck_transition: [4, 5]}
+  bulk: {hook: curl}
+  mesh_factor: 1.0
+  load_steps: 1
+  reference_delta1_over_L: 0.02
+  correct: {hook: transition}
+  correct_above_mm: 1000.0  # no junction correction (one more solve) in the smoke run
+
 fe_loop:                    # one corrected redesign of the smoke jar (a coarse column solve, about a minute)
   max_iterations: 1
   goal_max_mm: 1.0

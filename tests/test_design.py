@@ -23,7 +23,7 @@ from kirigami.design.settings import DesignSpec
 from kirigami.design.smoothness import Regularised, regularise, roughness
 from kirigami.design.resolution import ResolutionStudy, resolution_table
 from kirigami.pipeline.design import run_design
-from kirigami.pipeline.step import save_figure
+from kirigami.pipeline.figure_files import save_figure
 from kirigami.plots.design import plot_resolution
 from kirigami.inputs.targets import load_target
 from kirigami.inputs.tables import TableError, load_cell_table, load_ring_table

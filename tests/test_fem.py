@@ -10,6 +10,7 @@ from scipy.optimize import fsolve
 
 from kirigami.models import cell
 from kirigami.fem import assembly as fem
+from kirigami.fem import linsolve
 from kirigami.fem.materials import GentMembrane, InterfaceLaw, NeoHookePlaneStress
 
 RNG = np.random.default_rng(1)
@@ -138,3 +139,29 @@ def test_sparsity_pattern_scatters_like_a_dense_sum():
     v = rng.standard_normal(n)
     assert np.allclose(K @ v, dense @ v)
     assert (np.triu(dense) != 0).sum() == indices.size  # no stored zero: the pattern is the union, nothing more
+
+
+def test_direct_solver_uses_cholesky_until_a_tangent_is_indefinite():
+    """PARDISO: a positive definite matrix is factored by Cholesky; an indefinite one of the same pattern
+    falls back to Bunch-Kaufman (and stays there), and both solves are exact."""
+    if not linsolve.HAVE_PARDISO:
+        pytest.skip("pypardiso is not installed")
+    rng = np.random.default_rng(0)
+    n = 60
+    A = sp.random(n, n, density=0.1, random_state=rng) + sp.eye(n)
+    spd = (A @ A.T + n * sp.eye(n)).tocsr()  # positive definite
+    indefinite = (spd - 2.0 * n * sp.diags(np.r_[np.ones(5), np.zeros(n - 5)])).tocsr()  # same pattern, 5 negative
+    solver = linsolve.DirectSolver("pardiso")
+    b = rng.standard_normal(n)
+    for K in (spd, indefinite, spd):
+        x = solver(K, b)
+        assert np.linalg.norm(K @ x - b) <= 1e-12 * np.linalg.norm(b)
+    assert solver.timing["factorisations"] == 3
+    assert solver.timing["cholesky"] == 1  # the first; the indefinite one switched the sequence over
+    assert np.linalg.eigvalsh(indefinite.toarray()).min() < 0.0
+    U = sp.triu(indefinite, format="csr")
+    U.sort_indices()
+    cholesky = linsolve.Pardiso(U.indptr, U.indices, linsolve.Pardiso.POSITIVE_DEFINITE)
+    cholesky.analyse(U.data)
+    with pytest.raises(linsolve.NotPositiveDefinite):
+        cholesky.factor(U.data)

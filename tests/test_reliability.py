@@ -31,7 +31,7 @@ from kirigami.inputs.tables import load_cell_table, load_ring_table
 from kirigami.models import cell, ring
 from kirigami.pipeline.cells import write_solved
 from kirigami.pipeline.design import run_design
-from kirigami.pipeline.step import save_figure
+from kirigami.pipeline.figure_files import save_figure
 from kirigami.plots.cell import plot_cell_strains
 from kirigami.plots.ring import plot_ring
 
@@ -67,7 +67,7 @@ class Toy:
 
 
 SETTINGS = NewtonSettings(rtol=1e-10, max_iter=8, load_steps=4, min_increment=1e-3, max_cutbacks=30,
-                          linear_solver="superlu")
+                          linear_solver="superlu", path_rtol=1e-10)  # every step as strict as the last
 
 
 def test_a_reachable_ramp_converges():
@@ -116,7 +116,8 @@ def failed_record(tmp_path_factory):
     solves and writes it (mesh file, sweep point, JSON record)."""
     cfg = yaml.safe_load(open(ROOT / "config.yaml"))
     cfg["mesh"] = dict(TINY_MESH)
-    cfg["solver"] = {**cfg["solver"], "newton_max_iter": 2, "max_cutbacks": 1, "load_steps": 1}
+    cfg["solver"] = {**cfg["solver"], "newton_max_iter": 2, "max_cutbacks": 1, "load_steps": 1,
+                     "path_rtol": cfg["solver"]["newton_rtol"]}
     d = tmp_path_factory.mktemp("failed")
     save_mesh(d / "m.npz", cell.build_mesh(cfg, 0.5, 0.18))
     write_solved(cell.point_state(cfg, 0.5, 0.18, load_mesh(d / "m.npz")), d / "cell.json")
@@ -377,3 +378,28 @@ def test_the_conda_environment_installs_the_project_through_the_constraints():
     for folder in (root / "workflow" / "envs", root / ".snakemake" / "conda"):
         assert (folder / flags["-c"]).resolve() == root / "constraints.txt"
         assert (folder / flags["-e"]).resolve() == root
+
+
+class Quartic:
+    """``Pi(z; load) = sum(z^4/4 + z^2/2) - load F sum(z)``: Newton converges quadratically, not in one step."""
+
+    def __init__(self, F=3.0, n=3):
+        self.F, self.n, self.force_scale = F, n, F * math.sqrt(n)
+
+    def energy(self, z, load):
+        return float(np.sum(z**4 / 4 + z**2 / 2)) - load * self.F * float(z.sum())
+
+    def assemble(self, z, load):
+        return self.energy(z, load), z**3 + z - load * self.F, sp.diags(3 * z**2 + 1.0, format="csr")
+
+
+def test_steps_short_of_the_full_load_stop_at_path_rtol_and_the_last_at_rtol():
+    """A loose ``path_rtol`` saves Newton iterations on the way and changes nothing at the full load."""
+    strict = NewtonSettings(rtol=1e-12, max_iter=30, load_steps=4, linear_solver="superlu", path_rtol=1e-12)
+    loose = NewtonSettings(rtol=1e-12, max_iter=30, load_steps=4, linear_solver="superlu", path_rtol=1e-2)
+    a, b = (solve_path(Quartic(), np.zeros(3), s) for s in (strict, loose))
+    assert a.converged and b.converged
+    assert b.iterations < a.iterations
+    assert all(s["residual"] <= 1e-2 * Quartic().force_scale for s in b.steps[:-1])
+    assert b.steps[-1]["load"] == 1.0 and b.steps[-1]["residual"] <= 1e-12 * Quartic().force_scale
+    assert np.allclose(a.z, b.z, rtol=0, atol=1e-12)

@@ -12,6 +12,7 @@ from kirigami.fem.materials import GentMembrane
 from kirigami.inputs import config as kconfig
 from kirigami.models import strip, strip_calibration, strip_removal
 from kirigami.models.strip import StripError
+from kirigami.pipeline import figures
 from kirigami.pipeline import strip as strip_stage
 
 MU, T, R, LZ = 0.0405, 0.5, 30.56, 1.054  # MPa, mm, mm, 1 + eps_z of the paper's example
@@ -189,7 +190,7 @@ def test_the_rules_write_the_calibration_then_its_figure_from_it(cfg, tmp_path):
         assert key in data
     assert data["Jm_sensitivity"] == cfg["strip"]["Jm_sensitivity"]
     png, pdf = tmp_path / "f.png", tmp_path / "f.pdf"
-    strip_stage.strip_gent(SimpleNamespace(input=SimpleNamespace(json=out), output=SimpleNamespace(png=png, pdf=pdf)))
+    figures.strip_gent(SimpleNamespace(input=SimpleNamespace(json=out), output=SimpleNamespace(png=png, pdf=pdf)))
     assert png.stat().st_size > 0 and pdf.stat().st_size > 0
 
 

@@ -17,6 +17,49 @@ default-resources:
   cpus_per_task: 1
   # slurm_partition: "standard"
   # slurm_account: "myproject"
+# A SLURM job holds two Snakemake processes besides the rule's own: the job's (the batch step, 0.38 GB)
+# and the step's that runs the rule (0.37 GB), both measured with sstat on the one-node Slurm of
+# tests/test_slurm.py.  The rules' mem_mb (workflow/rules/*.smk) size the rule's work (its benchmark
+# max_rss); a SLURM job needs that plus the two, so the jobs below, whose rule's mem_mb is under
+# 1.25 x the rule's largest max_rss (results/benchmarks) + 900 MB, ask for that instead
+# (tests/test_profile.py checks the rule); the rest keep their rule's mem_mb.
+set-resources:
+  cell_mesh: {mem_mb: 1200}
+  cell_point: {mem_mb: 1800}
+  cell_field: {mem_mb: 1800}
+  cell_table: {mem_mb: 1100}
+  fig2a: {mem_mb: 1200}
+  geometry_figure: {mem_mb: 1200}
+  design_summary: {mem_mb: 1200}
+  superposition_figure: {mem_mb: 1200}
+  path_check_figure: {mem_mb: 1200}
+  design: {mem_mb: 1200}
+  design_figure: {mem_mb: 1300}
+  jar_resolution: {mem_mb: 1200}
+  jar_resolution_figure: {mem_mb: 1200}
+  export: {mem_mb: 1300}
+  squash: {mem_mb: 1300}
+  squash_figure: {mem_mb: 1300}
+  calabash: {mem_mb: 1300}
+  calabash_figure: {mem_mb: 1300}
+  supercell_point: {mem_mb: 2000}
+  supercell_table: {mem_mb: 1200}
+  strip_point: {mem_mb: 2100}
+  strip_table: {mem_mb: 1200}
+  supercell_figure: {mem_mb: 1200}
+  balloon: {mem_mb: 1400}
+  fig1_balloons: {mem_mb: 1400}
+  render: {mem_mb: 1900}
+  provenance: {mem_mb: 1300}
+  ring_table: {mem_mb: 1200}
+  fig3b_ring: {mem_mb: 1200}
+  k_sensitivity_point: {mem_mb: 1700}
+  k_sensitivity: {mem_mb: 1200}
+  k_sensitivity_figure: {mem_mb: 1200}
+  cell_table_fitted: {mem_mb: 1200}
+  fig2a_fitted: {mem_mb: 1200}
+  strip_calibration: {mem_mb: 1100}
+  strip_gent: {mem_mb: 1200}
 # the cell sweep's jobs take 10-30 s each: submit them eight to a SLURM job
 groups:
   - cell_mesh=cell_sweep

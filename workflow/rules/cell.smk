@@ -105,7 +105,7 @@ rule fig2a:
         mem_mb=500,
         runtime=5,
     script:
-        "../scripts/cells.py"
+        "../scripts/figures.py"
 
 
 rule geometry_figure:
@@ -126,7 +126,7 @@ rule geometry_figure:
         mem_mb=500,
         runtime=5,
     script:
-        "../scripts/cells.py"
+        "../scripts/figures.py"
 
 
 rule mesh_convergence:

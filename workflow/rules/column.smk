@@ -76,6 +76,7 @@ rule design_summary:
         summary=f"{OUT}/designs/{{name}}/design_summary.json",
         column=lambda wc: [f"{OUT}/designs/{wc.name}/column_check.json"] if wc.name in COLUMN_DESIGNS else [],
         fe_loop=lambda wc: [f"{OUT}/designs/{wc.name}/fe_loop.json"] if wc.name in COLUMN_DESIGNS else [],
+        path_check=lambda wc: [f"{OUT}/designs/{wc.name}/path_check.json"] if wc.name in PATH_CHECK_DESIGNS else [],
     output:
         f"{OUT}/designs/{{name}}/summary.json",
     wildcard_constraints:

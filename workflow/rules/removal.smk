@@ -132,7 +132,7 @@ rule supercell_point:
         mem_mb=1500,
         runtime=10,
     script:
-        "../scripts/removal.py"
+        "../scripts/supercells.py"
 
 
 rule supercell_table:
@@ -152,7 +152,7 @@ rule supercell_table:
         mem_mb=500,
         runtime=5,
     script:
-        "../scripts/removal.py"
+        "../scripts/supercells.py"
 
 
 rule strip_point:
@@ -173,7 +173,7 @@ rule strip_point:
         runtime=10,
     priority: 20
     script:
-        "../scripts/removal.py"
+        "../scripts/supercells.py"
 
 
 rule strip_table:
@@ -192,7 +192,7 @@ rule strip_table:
         runtime=5,
     priority: 20
     script:
-        "../scripts/removal.py"
+        "../scripts/supercells.py"
 
 
 rule supercell_figure:
@@ -212,7 +212,7 @@ rule supercell_figure:
         mem_mb=1000,
         runtime=10,
     script:
-        "../scripts/removal.py"
+        "../scripts/figures.py"
 
 
 ALL_TARGETS += [

@@ -82,7 +82,7 @@ rule fig3b_ring:
         mem_mb=1000,
         runtime=10,
     script:
-        "../scripts/ring.py"
+        "../scripts/figures.py"
 
 
 ALL_TARGETS += [f"{OUT}/tables/ring.csv", f"{OUT}/figures/fig3b_ring.png", f"{OUT}/fields/ring_d{RING['field_for']:.3f}.vtu"]

@@ -67,7 +67,7 @@ rule k_sensitivity_figure:
         mem_mb=1000,
         runtime=10,
     script:
-        "../scripts/sensitivity.py"
+        "../scripts/figures.py"
 
 
 rule k_calibration:
@@ -149,7 +149,7 @@ rule fig2a_fitted:
         mem_mb=1000,
         runtime=10,
     script:
-        "../scripts/sensitivity.py"
+        "../scripts/figures.py"
 
 
 ALL_TARGETS += [f"{OUT}/tables/k_sensitivity.csv", f"{OUT}/figures/k_sensitivity.png"]

@@ -36,7 +36,7 @@ rule strip_gent:
         mem_mb=1000,
         runtime=10,
     script:
-        "../scripts/strip.py"
+        "../scripts/figures.py"
 
 
 ALL_TARGETS += [

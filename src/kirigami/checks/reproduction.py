@@ -8,7 +8,9 @@ A value ``a`` computed now reproduces the reference value ``b`` when
 rows): for every numeric column the largest absolute and relative difference, for a text column
 the number of cells that differ.  A JSON record is flattened to its leaves (``a.b[2].c``) and compared
 leaf by leaf.  Keys that hold timings, dates, paths, hashes or versions are left out of the comparison
-(:data:`UNCOMPARED`): they are properties of the run, not of the result.
+(:data:`UNCOMPARED`): they are properties of the run, not of the result.  So are the solver's counts
+(Newton iterations, load steps, cut-backs, factorisations): the cost of reaching a state, which a change
+of the linear solver or of the path's tolerance changes while the state agrees to the Newton tolerance.
 
 :func:`compare_table` and :func:`compare_record` return plain records; :func:`tally` groups them by
 what they hold (cells, rings, designs, tables...) for the one-line verdict of ``make reproduce``.
@@ -27,7 +29,8 @@ import pandas as pd
 
 #: a key (or CSV column) whose name matches this is a property of the run, not a result
 UNCOMPARED = re.compile(r"(^|_|\.)(time|times|timing|wall|seconds|elapsed|date|commit|sha|sha256|bytes|path|paths|"
-                        r"host|machine|version|versions|python|platform|log|how)(_|$|\.)|_s$|_s_stats$",
+                        r"host|machine|version|versions|python|platform|log|how|newton_iterations|cutbacks|"
+                        r"load_steps|factorisations|cholesky)(_|$|\.)|_s$|_s_stats$",
                         re.IGNORECASE)
 
 

@@ -111,6 +111,7 @@ properties:
     properties:
       linear_solver: {enum: [auto, pardiso, superlu], description: "sparse direct solver (auto: pardiso when installed)"}
       newton_rtol: {type: number, exclusiveMinimum: 0, maximum: 0.01, description: "Newton tolerance on the residual norm relative to the load's"}
+      path_rtol: {type: number, exclusiveMinimum: 0, maximum: 0.01, default: 1.0e-5, description: "Newton tolerance of a load step short of the full load (the last step uses newton_rtol)"}
       newton_max_iter: {type: integer, minimum: 2, maximum: 500, description: "Newton iterations per load step before a cut-back"}
       load_steps: {type: integer, minimum: 1, maximum: 1000, description: "initial number of equal load increments"}
       min_load_increment: {type: number, exclusiveMinimum: 0, maximum: 1, description: "smallest load increment (fraction of Pbar) before the point is reported failed"}
@@ -438,6 +439,35 @@ properties:
           minItems: 2
           maxItems: 2
           items: {type: number, exclusiveMinimum: 0.0}
+  path_check:
+    type: object
+    additionalProperties: false
+    required: [segments, mesh_factor]
+    description: FE check of the path designs (issue 19), segments of their rows as ring columns against the ring table
+    properties:
+      segments:
+        type: object
+        description: per design (a path design of designs, or removal.squash), named segments of rows [first, stop) of its design.csv
+        additionalProperties:
+          type: object
+          minProperties: 1
+          additionalProperties:
+            type: array
+            minItems: 2
+            maxItems: 2
+            items: {type: integer, minimum: 0, maximum: 500}
+      bulk:
+        type: object
+        description: per design, the segment whose mean FE-to-table ratio the ring rows outside every segment take (the whole design's end)
+        additionalProperties: {type: string, minLength: 1}
+      mesh_factor: {type: number, minimum: 0.5, maximum: 4.0, description: "the ring columns' mesh sizes over the cell's"}
+      load_steps: {type: integer, minimum: 1, maximum: 100, description: "initial load increments of a ring column solve"}
+      reference_delta1_over_L: {type: number, minimum: 0.0, maximum: 0.5, description: "the ring (a point of ring.delta1_over_L) solved on the check's mesh: its error scales the FE values"}
+      correct:
+        type: object
+        description: per design, the segment whose junction is corrected (its ring rows redesigned for the turning the FE adds) when the end error is over correct_above_mm
+        additionalProperties: {type: string, minLength: 1}
+      correct_above_mm: {type: number, minimum: 0.0, maximum: 1000.0, description: "the whole design's end error (mm) above which the junction is corrected"}
   reproduction:
     type: object
     additionalProperties: false

@@ -90,17 +90,25 @@ class Design:
     def sheet(self, geometry: Geometry, stiff_delta1_over_L: float | None = None) -> Sheet:
         """The flat kirigami sheet: ``n_phi`` cells around, each row its ``H`` and ``delta1`` (a path design's
         ring rows their stiff cell at ``stiff_delta1_over_L``; its uniform rows every cell at their ``delta1``)."""
-        L = geometry.L_mm
         p = self.prediction
-        n, m = self.problem.n_rows, self.problem.n_phi
-        d1 = np.repeat(p["delta1_over_L"][:, None] * L, m, axis=1)
         if self.kind == "axisymmetric":
-            H = p["H_mm"]
-        else:
-            H = np.full(n, self.problem.H)
-            ring_rows = np.flatnonzero(self.stiff_columns() >= 0)
-            d1[ring_rows, self.stiff_columns()[ring_rows]] = stiff_delta1_over_L * L
-        return Sheet(L=L, b=geometry.slit_width_mm, delta2=geometry.delta2_over_L * L, H=H, delta1=d1)
+            return rows_sheet(geometry, p["H_mm"], p["delta1_over_L"], self.problem.n_phi)
+        return rows_sheet(geometry, np.full(self.problem.n_rows, self.problem.H), p["delta1_over_L"],
+                          self.problem.n_phi, self.stiff_columns(), stiff_delta1_over_L)
+
+
+def rows_sheet(geometry: Geometry, H_mm, delta1_over_L, n_phi: int, stiff_columns=None,
+               stiff_delta1_over_L: float | None = None) -> Sheet:
+    """The flat sheet of a design's rows: ``n_phi`` cells around, row ``i`` of height ``H^i`` with every cell at
+    its ``delta1^i``, except (a path's ring rows, ``stiff_columns[i] >= 0``) its stiff cell at ``stiff_delta1_over_L``."""
+    L = geometry.L_mm
+    d1 = np.repeat(np.asarray(delta1_over_L, dtype=float)[:, None] * L, n_phi, axis=1)
+    if stiff_columns is not None:
+        cols = np.asarray(stiff_columns, dtype=int)
+        ring_rows = np.flatnonzero(cols >= 0)
+        d1[ring_rows, cols[ring_rows]] = stiff_delta1_over_L * L
+    return Sheet(L=L, b=geometry.slit_width_mm, delta2=geometry.delta2_over_L * L, H=np.asarray(H_mm, dtype=float),
+                 delta1=d1)
 
 
 def path_turn_per_row(target: Target, problem: PathProblem) -> float:

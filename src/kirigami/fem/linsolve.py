@@ -1,7 +1,11 @@
 """Sparse direct solves of the Newton tangent: PARDISO when installed, SuperLU otherwise.
 
-The tangent is symmetric (the Hessian of a potential) and may be indefinite
-near an instability, so PARDISO runs as a real symmetric indefinite solver
+The tangent is symmetric (the Hessian of a potential).  At and near a stable
+equilibrium it is positive definite, so PARDISO first factors it by Cholesky
+(``mtype = 2``, about 1.5 times faster than the indefinite factorisation on a
+cell tangent); when a pivot is not positive (PARDISO error -4: the tangent is
+indefinite, e.g. far from equilibrium or near an instability) that tangent and
+every later one of the sequence are factored as real symmetric indefinite
 (``mtype = -2``, Bunch-Kaufman pivoting on the upper triangle).  Every Newton
 step of a solve has the same sparsity pattern, so the symbolic analysis (the
 fill-reducing ordering, about as costly as a factorisation) is done once per
@@ -40,18 +44,19 @@ def resolve(method: str) -> str:
     return method
 
 
-_LIBRARY = None  # MKL's pardiso, found once per process (pypardiso's search costs about 0.3 s)
-
-
 def _mkl_pardiso():
-    global _LIBRARY
-    if _LIBRARY is None:
-        _LIBRARY = pypardiso.PyPardisoSolver()._mkl_pardiso
-    return _LIBRARY
+    """MKL's ``pardiso``, as found by the solver pypardiso makes when it is imported (its ``spsolve``'s):
+    a second ``PyPardisoSolver()`` would search for the library again, about 0.3 s."""
+    return pypardiso.scipy_aliases.pypardiso_solver._mkl_pardiso
+
+
+class NotPositiveDefinite(RuntimeError):
+    """A Cholesky factorisation met a pivot that is not positive (PARDISO error -4 with ``mtype = 2``)."""
 
 
 class Pardiso:
-    """MKL PARDISO on one sparsity pattern: real symmetric indefinite (``mtype = -2``), upper triangle.
+    """MKL PARDISO on one sparsity pattern, upper triangle: real symmetric indefinite (``mtype = -2``,
+    the default) or symmetric positive definite (``mtype = 2``, Cholesky).
 
     ``iparm`` as set here: METIS nested dissection, OpenMP-parallel (``iparm[2] = 3``), pivot
     perturbation ``1e-8`` (``iparm[10] = 8``), Bunch-Kaufman pivoting
@@ -61,9 +66,12 @@ class Pardiso:
     per pattern (phase 11), then ``factor`` (22) and ``solve`` (33).
     """
 
-    MTYPE = -2
+    INDEFINITE, POSITIVE_DEFINITE = -2, 2
 
-    def __init__(self, indptr: np.ndarray, indices: np.ndarray):
+    def __init__(self, indptr: np.ndarray, indices: np.ndarray, mtype: int = INDEFINITE):
+        if mtype not in (self.INDEFINITE, self.POSITIVE_DEFINITE):
+            raise ValueError(f"mtype = {mtype}: allowed are -2 (symmetric indefinite) and 2 (positive definite)")
+        self.mtype = mtype
         self.n = indptr.size - 1
         self.ia = (indptr + 1).astype(np.int32)  # one-based
         self.ja = (indices + 1).astype(np.int32)
@@ -80,11 +88,13 @@ class Pardiso:
         f64 = ctypes.POINTER(ctypes.c_double)
         one = ctypes.byref(ctypes.c_int32(1))
         _mkl_pardiso()(self.pt.ctypes.data_as(ctypes.POINTER(ctypes.c_int64)), one, one,
-                       ctypes.byref(ctypes.c_int32(self.MTYPE)), ctypes.byref(ctypes.c_int32(phase)),
+                       ctypes.byref(ctypes.c_int32(self.mtype)), ctypes.byref(ctypes.c_int32(phase)),
                        ctypes.byref(ctypes.c_int32(self.n)), data.ctypes.data_as(f64), self.ia.ctypes.data_as(i32),
                        self.ja.ctypes.data_as(i32), np.zeros(0, dtype=np.int32).ctypes.data_as(i32), one,
                        self.iparm.ctypes.data_as(i32), ctypes.byref(ctypes.c_int32(0)), b.ctypes.data_as(f64),
                        x.ctypes.data_as(f64), ctypes.byref(error))
+        if error.value == -4 and self.mtype == self.POSITIVE_DEFINITE:
+            raise NotPositiveDefinite(f"PARDISO phase {phase}: a pivot is not positive (error -4)")
         if error.value != 0:
             raise RuntimeError(f"PARDISO phase {phase} failed with error {error.value}")
         return x
@@ -116,15 +126,18 @@ class DirectSolver:
     """``x = K^-1 b`` for a sequence of symmetric tangents sharing one sparsity pattern.
 
     ``timing``: seconds in the symbolic analysis (once per pattern), the
-    numerical factorisations and the triangular solves, and how many
-    factorisations (SuperLU does all three in one call, booked as factorisation).
+    numerical factorisations and the triangular solves, how many factorisations
+    (SuperLU does all three in one call, booked as factorisation) and how many
+    of them were Cholesky (PARDISO, ``cholesky``; a failed Cholesky attempt's
+    time is booked as factorisation too).
     """
 
     def __init__(self, method: str = "auto"):
         self.method = resolve(method)
         self._pattern = None  # (indptr, indices) of the last K
         self._pardiso: Pardiso | None = None
-        self.timing = {"analyse_s": 0.0, "factor_s": 0.0, "triangular_s": 0.0, "factorisations": 0}
+        self._mtype = Pardiso.POSITIVE_DEFINITE  # until a tangent of the sequence is indefinite
+        self.timing = {"analyse_s": 0.0, "factor_s": 0.0, "triangular_s": 0.0, "factorisations": 0, "cholesky": 0}
 
     def __call__(self, K, b: np.ndarray) -> np.ndarray:
         """``K``: a :class:`kirigami.fem.assembly.SymmetricMatrix` (upper triangle) or a full scipy matrix."""
@@ -144,21 +157,37 @@ class DirectSolver:
         indptr, indices = self._pattern
         return indptr is U.indptr or (np.array_equal(indptr, U.indptr) and np.array_equal(indices, U.indices))
 
+    def _analyse(self, U: sp.csr_matrix) -> float:
+        """A new PARDISO of this solver's ``mtype`` on ``U``'s pattern, and its symbolic analysis (seconds)."""
+        if self._pardiso is not None:
+            self._pardiso.release()
+        self._pattern = (U.indptr, U.indices)
+        self._pardiso = Pardiso(U.indptr, U.indices, self._mtype)
+        t0 = time.perf_counter()
+        self._pardiso.analyse(U.data)
+        seconds = time.perf_counter() - t0
+        self.timing["analyse_s"] += seconds
+        return seconds
+
     def _solve_pardiso(self, U: sp.csr_matrix, b: np.ndarray) -> np.ndarray:
-        """``U``: the upper triangle, sorted indices, one pattern for the whole sequence."""
+        """``U``: the upper triangle, sorted indices, one pattern for the whole sequence.
+
+        Cholesky while the tangents are positive definite; from the first that is not, Bunch-Kaufman.
+        """
         if not self._same_pattern(U):
             U.sort_indices()
-            if self._pardiso is not None:
-                self._pardiso.release()
-            self._pattern = (U.indptr, U.indices)
-            self._pardiso = Pardiso(U.indptr, U.indices)
-            t0 = time.perf_counter()
-            self._pardiso.analyse(U.data)
-            self.timing["analyse_s"] += time.perf_counter() - t0
-        t0 = time.perf_counter()
-        self._pardiso.factor(U.data)
+            self._analyse(U)
+        t0, analysed = time.perf_counter(), 0.0
+        try:
+            self._pardiso.factor(U.data)
+        except NotPositiveDefinite:
+            self._mtype = Pardiso.INDEFINITE
+            analysed = self._analyse(U)
+            self._pardiso.factor(U.data)
+        if self._pardiso.mtype == Pardiso.POSITIVE_DEFINITE:
+            self.timing["cholesky"] += 1
         t1 = time.perf_counter()
         x = self._pardiso.solve(b)
-        self.timing["factor_s"] += t1 - t0
+        self.timing["factor_s"] += t1 - t0 - analysed
         self.timing["triangular_s"] += time.perf_counter() - t1
         return x

@@ -8,7 +8,9 @@ Each load step solves ``r(z; load) = 0`` by Newton with a backtracking line
 search on ``Pi`` (Armijo), so no step leaves the admissible set.  The ramp
 starts with ``load_steps`` equal increments, grows the increment after easy
 steps, halves it after a failed one (the *cut-back*), and predicts each step's
-start by extrapolating the last two converged states.  A ramp that cannot go on
+start by extrapolating the last two converged states.  A step short of the full
+load is only a way to the next one, so it stops at the looser ``path_rtol``; the
+last step converges to ``rtol``.  A ramp that cannot go on
 (increment below ``min_increment``, or more than ``max_cutbacks`` cut-backs)
 ends with ``converged = False`` and the last load it reached.
 """
@@ -17,7 +19,7 @@ from __future__ import annotations
 
 import logging
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -34,6 +36,7 @@ class NewtonSettings:
     min_increment: float = 1e-4
     max_cutbacks: int = 12
     linear_solver: str = "auto"
+    path_rtol: float = 1e-5
 
     @classmethod
     def from_config(cls, solver: dict) -> "NewtonSettings":
@@ -44,6 +47,7 @@ class NewtonSettings:
             min_increment=solver["min_load_increment"],
             max_cutbacks=solver["max_cutbacks"],
             linear_solver=solver["linear_solver"],
+            path_rtol=solver.get("path_rtol", cls.path_rtol),
         )
 
 
@@ -138,8 +142,9 @@ def solve_path(problem, z0: np.ndarray, s: NewtonSettings, describe=None) -> Pat
             guess = z + (z - prev[1]) * (target - lam) / (lam - prev[0])
             if np.isfinite(problem.energy(guess, target)):
                 starts.insert(0, guess)
+        step_settings = s if target >= 1.0 else replace(s, rtol=max(s.rtol, s.path_rtol))
         for start in starts:
-            ok, z_new, its, res, reason = newton(problem, start, target, s, out.timing, solver)
+            ok, z_new, its, res, reason = newton(problem, start, target, step_settings, out.timing, solver)
             out.iterations += its
             if ok:
                 break

@@ -184,15 +184,25 @@ class ColumnProblem:
 
         (The bottom stays held: ``u_y = 0`` at ``Y = 0``.)  For checks and initial guesses.
         """
-        z = np.zeros(self.n_raw + 1)  # the last entry: the raw zero slot
         X, Y = self.doflocs
-        for index, offset in ((self.index_p, 0), (self.index_e, self.off_e)):
+        u = np.column_stack([(lam_phi(Y) - 1.0) * X, (lam_z - 1.0) * Y])
+        return self.state_of(u, u, lam_phi(self.Y_edge))
+
+    def state_of(self, u_plastic: np.ndarray, u_elastomer: np.ndarray, lam_edge: np.ndarray) -> np.ndarray:
+        """Unknowns of the displacements ``u_plastic``, ``u_elastomer`` given at every scalar DOF ((n_dofs, 2),
+        the whole displacement, jump included; only the plastic's DOFs of ``u_plastic`` are read) and ``lam_phi``
+        at the edge DOFs (bottom to top).  A master takes the value at its own location (``x < W``, where the
+        jump is zero); the fixed unknowns stay zero.
+        """
+        z = np.zeros(self.n_raw + 1)  # the last entry: the raw zero slot
+        X = self.doflocs[0]
+        for index, offset, u in ((self.index_p, 0, u_plastic), (self.index_e, self.off_e, u_elastomer)):
             ok = np.flatnonzero(index >= 0)
             ok = ok[X[ok] < self.W - 1e-8 * self.W]  # the master's own location, not its image on x = L
             s = index[ok]
-            z[offset + 2 * s] = (lam_phi(Y[ok]) - 1.0) * X[ok]
-            z[offset + 2 * s + 1] = (lam_z - 1.0) * Y[ok]
-        z[self.off_l: self.off_l + self.n_lam] = lam_phi(self.Y_edge)
+            z[offset + 2 * s] = u[ok, 0]
+            z[offset + 2 * s + 1] = u[ok, 1]
+        z[self.off_l: self.off_l + self.n_lam] = lam_edge
         out = np.zeros(self.n + 1)
         out[self.perm] = z  # fixed unknowns land in the discarded slot n
         return out[: self.n]

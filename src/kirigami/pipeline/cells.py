@@ -1,5 +1,6 @@
 """Rules of the unit-cell stage (Fig. 2a): cell meshes, one FE solve per grid point, the cell database and
-its figure, the geometry figure, the mesh-convergence study.  Each function is the rule of its name."""
+the mesh-convergence study.  Each function is the rule of its name (the figures, ``fig2a`` and
+``geometry_figure``, are in :mod:`kirigami.pipeline.figures`)."""
 
 from __future__ import annotations
 
@@ -8,15 +9,9 @@ import pandas as pd
 from kirigami.fem.vtu import write_sheet_vtu
 from kirigami.files import write_csv, write_json
 from kirigami.geometry.mesh import load_mesh, save_mesh
-from kirigami.inputs.config import cell_params_mm
 from kirigami.models import cell, convergence
 from kirigami.models.cell import Solved
-from kirigami.pipeline.step import records, save_figure
-from kirigami.plots.cell import plot_cell_strains
-from kirigami.plots.geometry import plot_geometry
-
-GEOMETRY_CELL = (1.0, 0.10)  # (H/L, delta1/L) of the geometry figure: delta1 well apart from delta2
-
+from kirigami.pipeline.step import records
 
 def grid_point(wildcards) -> tuple[float, float]:
     """``(H/L, delta1/L)`` of a rule's ``H`` and ``d`` wildcards."""
@@ -45,18 +40,6 @@ def cell_field(smk) -> None:
 
 def cell_table(smk) -> None:
     write_csv(smk.output.csv, cell.gather_table(records(smk.input)))
-
-
-def fig2a(smk) -> None:
-    fig = plot_cell_strains(pd.read_csv(smk.input.table), title_suffix=smk.params.get("title_suffix", ""))
-    save_figure(fig, smk.output.png, smk.output.pdf)
-
-
-def geometry_figure(smk) -> None:
-    cfg = smk.params.cfg
-    p = cell_params_mm(cfg, *GEOMETRY_CELL)
-    fig = plot_geometry(p["L"], p["H"], p["delta1"], p["delta2"], p["b"], cell.build_mesh(cfg, *GEOMETRY_CELL))
-    save_figure(fig, smk.output.png, smk.output.pdf)
 
 
 def mesh_convergence(smk) -> None:

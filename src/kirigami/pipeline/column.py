@@ -14,10 +14,12 @@ import meshio
 import pandas as pd
 
 from kirigami.checks.column import ColumnSettings, check_design, summary_with_check
+from kirigami.checks.path import path_summary
 from kirigami.fem.vtu import write_sheet_vtu
 from kirigami.files import atomic_path, write_csv, write_json
 from kirigami.inputs.targets import profile_points
-from kirigami.pipeline.step import records, save_figure
+from kirigami.pipeline.figure_files import save_figure
+from kirigami.pipeline.step import records
 from kirigami.plots.column import plot_superposition
 
 
@@ -50,10 +52,14 @@ def column_check(smk) -> None:
 
 
 def design_summary(smk) -> None:
-    """A design's ``summary.json``: its ``design_summary.json`` plus, when column-checked, the check's distances."""
+    """A design's ``summary.json``: its ``design_summary.json`` plus, when column-checked, the check's distances,
+    and, when path-checked, the whole design's end error (``path_check_end_error_mm``)."""
     check = json.loads(Path(smk.input.column[0]).read_text()) if smk.input.column else None
     loop = json.loads(Path(smk.input.fe_loop[0]).read_text()) if smk.input.get("fe_loop") else None
-    write_json(smk.output[0], summary_with_check(json.loads(Path(smk.input.summary).read_text()), check, loop))
+    out = summary_with_check(json.loads(Path(smk.input.summary).read_text()), check, loop)
+    if smk.input.get("path_check"):  # a path design's ring-column check (issue 19)
+        out.update(path_summary(json.loads(Path(smk.input.path_check[0]).read_text())))
+    write_json(smk.output[0], out)
 
 
 def superposition_figure(smk) -> None:

@@ -25,7 +25,7 @@ from kirigami.files import atomic_path, write_csv, write_json
 from kirigami.geometry.cut_file import write_svg
 from kirigami.inputs.tables import CellTable, RingTable, load_cell_table, load_ring_table
 from kirigami.inputs.targets import Target, TargetSettings, load_target
-from kirigami.pipeline.step import save_figure
+from kirigami.pipeline.figure_files import save_figure
 from kirigami.plots import design as fig_design
 
 log = logging.getLogger("kirigami")

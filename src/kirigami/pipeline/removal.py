@@ -18,7 +18,6 @@ from types import SimpleNamespace
 
 import pandas as pd
 
-from kirigami.checks.supercell import compare
 from kirigami.design.calabash import calabash_layout, calabash_mesh, calabash_summary, cut_record, design_calabash
 from kirigami.design.calabash import figure_record as calabash_figure_record
 from kirigami.design.neck import SquashShape
@@ -29,11 +28,11 @@ from kirigami.files import write_csv, write_json
 from kirigami.geometry.cut_file import write_svg
 from kirigami.inputs.tables import StripTable, load_cell_table, load_ring_table, load_strip_table
 from kirigami.inputs.targets import TargetSettings, load_squash_target, load_target
-from kirigami.models.supercell import STRIP_FIELDS, solve_case, strip_record
 from kirigami.pipeline.design import fe_records, save_polydata
 from kirigami.pipeline.request import DesignRequest, staged
-from kirigami.pipeline.step import records, save_figure
-from kirigami.plots.removal import plot_calabash, plot_squash, plot_supercell
+from kirigami.pipeline.figure_files import save_figure
+from kirigami.pipeline.step import records
+from kirigami.plots.removal import plot_calabash, plot_squash
 
 log = logging.getLogger("kirigami")
 
@@ -145,39 +144,6 @@ def bulb_neck_design(cfg: dict, target: Path, cell: Path, ring: Path, rows: tupl
     return summ
 
 
-def supercell_point(smk) -> None:
-    """One supercell case ``(H, d, case)`` inflated by FE: its record."""
-    w = smk.wildcards
-    write_json(smk.output[0], solve_case(smk.params.cfg, float(w.H), float(w.d), w.case))
-
-
-def supercell_table(smk) -> None:
-    """The supercell records against Eq. 8, one line per ``(H/L, delta1/L)``."""
-    frame = compare(records(smk.input), smk.params.cfg)
-    write_csv(smk.output.csv, frame)
-    for _, r in frame.iterrows():
-        log.info("supercell H/L=%.3f d=%.3f: eps_phi intact %s, S15a %s, S15b %s, Eq. 8 %s", r["H_over_L"],
-                 r["delta1_over_L"], r.get("eps_phi_intact"), r.get("eps_phi_cell"), r.get("eps_phi_pair"),
-                 r.get("eps_tot_eq8"))
-
-
-def strip_point(smk) -> None:
-    """One point ``(H, d)`` of the strip table: the S15b supercell (two cells, a strip ``2 w_e`` in one) by FE."""
-    w = smk.wildcards
-    write_json(smk.output[0], strip_record(smk.params.cfg, float(w.H), float(w.d)))
-
-
-def strip_table(smk) -> None:
-    """tables/strip_strains.csv: the strip points, one line per ``(H/L, delta1/L)`` (strains NaN where failed)."""
-    frame = pd.DataFrame(records(smk.input))[list(STRIP_FIELDS)].sort_values(["H_over_L", "delta1_over_L"])
-    write_csv(smk.output.csv, frame)
-    failed = frame[~frame["converged"].astype(bool)]
-    if len(failed):
-        log.warning("strip table: %d point(s) did not converge: %s", len(failed),
-                    ", ".join(f"({h:g}, {d:g})" for h, d in zip(failed["H_over_L"], failed["delta1_over_L"])))
-    log.info("strip table: %d points, eps_phi %.3f to %.3f", len(frame), frame["eps_phi"].min(), frame["eps_phi"].max())
-
-
 def squash_figure_of(figure_json, target, fe: dict | None):
     """The squash figure (:func:`~kirigami.plots.removal.plot_squash`) from its figure record and target file."""
     rec = json.loads(Path(figure_json).read_text())
@@ -199,8 +165,3 @@ def calabash_figure(smk) -> None:
     fe = fe_records(list(smk.input.get("fe", [])) or None)
     fig = plot_calabash(load_target(smk.input.target, "axisymmetric"), rec, fe)
     save_figure(fig, smk.output.png, smk.output.pdf)
-
-
-def supercell_figure(smk) -> None:
-    """FE supercells against Eq. 8 (Fig. S15), from the supercell table."""
-    save_figure(plot_supercell(pd.read_csv(smk.input.csv)), smk.output.png, smk.output.pdf)

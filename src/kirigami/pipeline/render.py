@@ -27,7 +27,7 @@ from kirigami.geometry.cut_file import read_cut_file, write_svg
 from kirigami.inputs.tables import load_cell_table, load_ring_table
 from kirigami.inputs.targets import load_design_target
 from kirigami.pipeline.design import save_polydata
-from kirigami.pipeline.step import save_figure
+from kirigami.pipeline.figure_files import save_figure
 from kirigami.plots import balloons as fig_balloons
 from kirigami.plots import render as fig_render
 

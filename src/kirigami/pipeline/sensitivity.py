@@ -1,20 +1,18 @@
-"""Rules of the interface-stiffness stage: the cells against the factor on ``k`` (both laws) and their table
-and figure; the optional calibration of ``k`` and the cell database at the fitted ``k`` with its figure."""
+"""Rules of the interface-stiffness stage: the cells against the factor on ``k`` (both laws) and their table;
+the optional calibration of ``k`` and the cell database at the fitted ``k`` (their figures are in
+:mod:`kirigami.pipeline.figures`)."""
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
 
-import pandas as pd
-
 from kirigami.files import write_csv, write_json
 from kirigami.geometry.mesh import load_mesh
 from kirigami.models import cell
 from kirigami.models.sensitivity import fit_k_factor, sensitivity_table
 from kirigami.pipeline import cells
-from kirigami.pipeline.step import records, save_figure
-from kirigami.plots.sensitivity import plot_k_sensitivity
+from kirigami.pipeline.step import records
 
 
 def k_sensitivity_point(smk) -> None:
@@ -25,10 +23,6 @@ def k_sensitivity_point(smk) -> None:
 
 def k_sensitivity(smk) -> None:
     write_csv(smk.output.csv, sensitivity_table(records(smk.input)))
-
-
-def k_sensitivity_figure(smk) -> None:
-    save_figure(plot_k_sensitivity(pd.read_csv(smk.input.table)), smk.output.png, smk.output.pdf)
 
 
 def k_calibration(smk) -> None:
@@ -45,7 +39,3 @@ def cell_point_fitted(smk) -> None:
 
 def cell_table_fitted(smk) -> None:
     cells.cell_table(smk)
-
-
-def fig2a_fitted(smk) -> None:
-    cells.fig2a(smk)

@@ -1,4 +1,5 @@
-"""What every pipeline step shares: the call from a rule's ``script:``, sweep records, saving a figure.
+"""What every pipeline step shares: the call from a rule's ``script:`` and sweep records (saving a figure is
+:mod:`kirigami.pipeline.figure_files`, which only figure rules import).
 
 A rule's ``script:`` is one file of ``workflow/scripts/`` that hands Snakemake's ``snakemake`` object to
 :func:`run` with the stage module of this package; :func:`run` calls the module's function named after
@@ -12,12 +13,7 @@ import json
 from pathlib import Path
 from types import ModuleType
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-from kirigami.files import atomic_path, log_to  # noqa: E402
+from kirigami.files import log_to
 
 
 def run(stage: ModuleType, smk) -> None:
@@ -36,13 +32,3 @@ def records(paths) -> list[dict]:
         except json.JSONDecodeError as e:
             raise ValueError(f"{p} is not valid JSON ({e}); delete it and rerun to recompute that point") from None
     return out
-
-
-def save_figure(fig, png, pdf=None) -> None:
-    """Write ``fig`` to ``png`` (and ``pdf``), 200 dpi, each atomically; close it."""
-    for path in (png, pdf):
-        if path is None:
-            continue
-        with atomic_path(path) as tmp:
-            fig.savefig(tmp, dpi=200, bbox_inches="tight", format=Path(path).suffix.lstrip("."))
-    plt.close(fig)

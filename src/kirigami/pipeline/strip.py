@@ -1,15 +1,10 @@
 """Rules of the elastomer-strip stage (Eqs. 7-8): the calibration of the Gent ``Jm`` from the paper's worked
-example, and its figure."""
+example (its figure, ``strip_gent``, is in :mod:`kirigami.pipeline.figures`)."""
 
 from __future__ import annotations
 
-import json
-from pathlib import Path
-
 from kirigami.files import log, write_json
-from kirigami.models.strip_calibration import calibration_summary, figure_curves
-from kirigami.pipeline.step import save_figure
-from kirigami.plots.strip import plot_gent
+from kirigami.models.strip_calibration import calibration_summary
 
 
 def strip_calibration(smk) -> None:
@@ -19,8 +14,3 @@ def strip_calibration(smk) -> None:
     log.info("strip: w_e = %.4f mm, w_e7 = %.4f mm, lock fraction (I1-3)/Jm = %.4f, d eps_phi_e/d Jm = %.4g",
              s["w_e_mm"], s["w_e7_mm"], s["lock_fraction"], s["deps_phi_e_dJm"])
     write_json(smk.output.json, s)
-
-
-def strip_gent(smk) -> None:
-    s = json.loads(Path(smk.input.json).read_text())
-    save_figure(plot_gent(s, figure_curves(s)), smk.output.png, smk.output.pdf)
