@@ -21,7 +21,7 @@ rule cell_mesh:
     resources:
         mem_mb=500,
         runtime=5,
-    priority: 20
+    priority: 30
     script:
         "../scripts/cells.py"
 
@@ -43,7 +43,7 @@ rule cell_point:
     resources:
         mem_mb=1500,
         runtime=10,
-    priority: 20
+    priority: 30
     script:
         "../scripts/cells.py"
 
@@ -83,7 +83,7 @@ rule cell_table:
     resources:
         mem_mb=500,
         runtime=5,
-    priority: 20
+    priority: 30
     script:
         "../scripts/cells.py"
 

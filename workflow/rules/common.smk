@@ -15,9 +15,12 @@ validate(config, schema="../schemas/config.schema.yaml")
 for _var in ("MKL_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 
-# Rule priorities (`priority:`) put the study's critical path first on few cores: the cell and ring
-# sweeps and their tables (20), then the designs and their column checks (10); the sensitivity
-# studies, supercells, resolution study and renders (0) fill the idle cores.
+# Rule priorities (`priority:`) put the study's critical path first on few cores: the cell sweep and
+# its table (30: every design waits for it), the rings and their table (20: the hook and the squash),
+# the squash and the calabash (15: the start of the longest chains, design -> column check -> FE-true
+# loop), then the other designs, column checks, loops and path checks (10); the strip table only
+# when a design reads it (removal.strip_model = supercell: 20, else 0); the sensitivity studies,
+# supercells, resolution study and renders (0) fill the idle cores.
 OUT = config["out_dir"]
 ALL_TARGETS = []
 

@@ -9,6 +9,8 @@ STRIP_TAGS = [kconfig.point_tag(H, d) for H in config["removal"]["strip_table"][
               for d in config["removal"]["strip_table"]["delta1_over_L"]]
 STRIP_INPUT = ({"strip_table": f"{OUT}/tables/strip_strains.csv"}
                if config["removal"]["strip_model"] == "supercell" else {})
+# the strip points are on the designs' critical path only when a design reads their table
+STRIP_PRIORITY = 20 if STRIP_INPUT else 0
 
 
 rule squash:
@@ -38,7 +40,7 @@ rule squash:
     resources:
         mem_mb=1000,
         runtime=30,
-    priority: 10
+    priority: 15
     script:
         "../scripts/removal.py"
 
@@ -88,7 +90,7 @@ rule calabash:
     resources:
         mem_mb=1000,
         runtime=30,
-    priority: 10
+    priority: 15
     script:
         "../scripts/removal.py"
 
@@ -171,7 +173,7 @@ rule strip_point:
     resources:
         mem_mb=1500,
         runtime=10,
-    priority: 20
+    priority: STRIP_PRIORITY
     script:
         "../scripts/supercells.py"
 
@@ -190,7 +192,7 @@ rule strip_table:
     resources:
         mem_mb=500,
         runtime=5,
-    priority: 20
+    priority: STRIP_PRIORITY
     script:
         "../scripts/supercells.py"
 
