@@ -27,16 +27,16 @@ set-resources:
   cell_mesh: {mem_mb: 1200}
   cell_point: {mem_mb: 1800}
   cell_field: {mem_mb: 1800}
-  cell_table: {mem_mb: 1100}
+  cell_table: {mem_mb: 1200}
   fig2a: {mem_mb: 1200}
-  geometry_figure: {mem_mb: 1200}
+  geometry_figure: {mem_mb: 1300}
   design_summary: {mem_mb: 1200}
-  superposition_figure: {mem_mb: 1200}
-  path_check_figure: {mem_mb: 1200}
-  design: {mem_mb: 1200}
+  superposition_figure: {mem_mb: 1300}
+  path_check_figure: {mem_mb: 1300}
+  design: {mem_mb: 1300}
   design_figure: {mem_mb: 1300}
-  jar_resolution: {mem_mb: 1200}
-  jar_resolution_figure: {mem_mb: 1200}
+  jar_resolution: {mem_mb: 1300}
+  jar_resolution_figure: {mem_mb: 1300}
   export: {mem_mb: 1300}
   squash: {mem_mb: 1300}
   squash_figure: {mem_mb: 1300}
@@ -48,14 +48,14 @@ set-resources:
   strip_table: {mem_mb: 1200}
   supercell_figure: {mem_mb: 1200}
   balloon: {mem_mb: 1400}
-  fig1_balloons: {mem_mb: 1400}
-  render: {mem_mb: 1900}
-  provenance: {mem_mb: 1300}
+  fig1_balloons: {mem_mb: 1500}
+  render: {mem_mb: 2000}
+  provenance: {mem_mb: 1400}
   ring_table: {mem_mb: 1200}
   fig3b_ring: {mem_mb: 1200}
   k_sensitivity_point: {mem_mb: 1700}
   k_sensitivity: {mem_mb: 1200}
-  k_sensitivity_figure: {mem_mb: 1200}
+  k_sensitivity_figure: {mem_mb: 1300}
   cell_table_fitted: {mem_mb: 1200}
   fig2a_fitted: {mem_mb: 1200}
   strip_calibration: {mem_mb: 1100}
