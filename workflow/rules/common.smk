@@ -56,9 +56,10 @@ def design_inputs(wildcards):
     return inputs
 
 
-def _column_spec(name):
+def _design_spec(name, kind):
+    """``n_phi`` and target of design ``name`` if it is a ``kind`` design of config.designs or a removal design."""
     d = config["designs"].get(name)
-    if name in DESIGNS and isinstance(d, dict) and d.get("kind") == "axisymmetric":
+    if name in DESIGNS and isinstance(d, dict) and d.get("kind") == kind:
         return {"n_phi": d["n_phi"], "target": d["target"]}
     r = config.get("removal", {}).get(name)
     if isinstance(r, dict) and "target" in r and "n_phi" in r:
@@ -66,7 +67,11 @@ def _column_spec(name):
     return None
 
 
-COLUMN_SPECS = {n: s for n in config["column"]["designs"] if (s := _column_spec(n)) is not None}
+COLUMN_SPECS = {n: s for n in config["column"]["designs"] if (s := _design_spec(n, "axisymmetric")) is not None}
+# the path designs checked by ring columns (workflow/rules/path_check.smk): the hook, the squash's neck
+PATH_CHECK_SPECS = {n: s for n in config.get("path_check", {}).get("segments", {})
+                    if (s := _design_spec(n, "path")) is not None}
+PATH_CHECK_DESIGNS = list(PATH_CHECK_SPECS)
 COLUMN_DESIGNS = list(COLUMN_SPECS)
 # what a column-checked design's figure overlays: its column FE before and after the FE-true loop
 FE_FIGURE_FILES = ["column_check.csv", "fe_column_check.csv", "fe_design.csv", "fe_loop.json"]

@@ -2,19 +2,7 @@
 # A design is checked if config.path_check.segments has it: a path design of config.designs (the hook) or
 # removal.squash (its neck rows).
 
-
-def _path_spec(name):
-    d = config["designs"].get(name)
-    if name in DESIGNS and isinstance(d, dict) and d.get("kind") == "path":
-        return {"n_phi": d["n_phi"]}
-    r = config.get("removal", {}).get(name)
-    if isinstance(r, dict) and "n_phi" in r:
-        return {"n_phi": r["n_phi"]}
-    return None
-
-
-PATH_CHECK_SPECS = {n: s for n in config.get("path_check", {}).get("segments", {}) if (s := _path_spec(n)) is not None}
-PATH_CHECK_DESIGNS = list(PATH_CHECK_SPECS)
+# PATH_CHECK_SPECS, PATH_CHECK_DESIGNS: workflow/rules/common.smk
 
 
 rule path_check_mesh:
