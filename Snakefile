@@ -20,8 +20,11 @@ include: "workflow/rules/design.smk"
 include: "workflow/rules/removal.smk"
 include: "workflow/rules/column.smk"
 include: "workflow/rules/path_check.smk"
+include: "workflow/rules/two_shape.smk"
 include: "workflow/rules/export.smk"
+include: "workflow/rules/inflation.smk"
 include: "workflow/rules/render.smk"
+include: "workflow/rules/cell_3d.smk"
 
 
 rule all:

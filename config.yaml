@@ -25,6 +25,7 @@ interface:                  # shear of the face layers tying elastomer to plasti
 
 load:
   Pbar_N_per_mm: 0.3056     # Pbar = P R, the same for every design (20 kPa at n_phi = 8)
+  path_fractions: [0.125, 0.25, 0.375, 0.5, 0.625, 0.75, 0.875, 1.0]   # of Pbar: the states the cell and ring sweeps record (load-path tables)
 
 mesh:
   order: 2                  # Lagrange order of both fields
@@ -144,6 +145,12 @@ balloons:                   # Fig. 1e-g: 20 x 8 balloons predicted from the tabl
 render:                     # pyvista off-screen renders (rule render), one per design with a shape.vtp
   extra_designs: [squash, calabash]  # more designs/<name>/ folders to render besides designs and balloons (e.g. squash)
 
+inflation:                  # every design along its load path (rules inflation, inflation_figure, inflation_movie)
+  frames: 24                # movie frames, evenly spaced in P from 0 (the deflated cylinder) to the design pressure
+  figure_fractions: [0.0, 0.25, 0.5, 0.75, 1.0]  # of the design pressure: the shapes in <name>_inflation.png (0 or recorded fractions)
+  movie_size: [480, 360]    # pixels of the GIF
+  fps: 8                    # frames per second of the GIF
+
 removal:                    # removal strategies (Fig. 4c-d, S15-S16, S19): rules squash, calabash, supercell_*
   strip_rule: paper         # 2 w_e = L/2 - 2 delta1 (paper) | L/2 - 2 delta1 - b (tip_to_tip: stop at the slit tips)
   reach_fraction: 0.9       # rows whose target hoop strain exceeds this x the table's largest eps_phi get strips
@@ -196,6 +203,16 @@ path_check:                 # FE check of the path designs (issue 19): rules pat
   correct: {hook: transition}  # the junction redesigned for the turning the ring column adds (one more segment solve) ...
   correct_above_mm: 2.0     # ... when the whole design's end is more than this off its own prediction
 
+two_shape:                  # one balloon, two shapes (issue 17; rules two_shape_*): target_A at pressure_A, target_B at pressure_B
+  enabled: true
+  name: cylinder_to_barrel
+  target_A: resources/targets/two_shape_cylinder.csv   # at 1.6 kPa (Pbar / 4 at n_phi = 25)
+  target_B: resources/targets/two_shape_barrel.csv     # at 6.4 kPa (the study's Pbar)
+  pressure_A_kPa: 1.6
+  pressure_B_kPa: 6.4
+  rows: 10
+  n_phi: 25
+
 reproduction:               # make reproduce: a recomputed value reproduces the committed one when |a - b| <= atol + rtol |b|
   rtol: 1.0e-6
   atol: 1.0e-9
@@ -208,3 +225,18 @@ export:                     # fabrication files of every design (rule export; ki
   stroke_mm: 0.0254         # SVG stroke (hairline = 0.001 in)
   paper: a4                 # PDF pages: a4 | letter (tiled at 1:1)
   bed_mm: null              # [width, height] of the cutter's bed to check against, or null
+
+cell_3d:                    # on-demand 3D check of the sheet model (issue 18; target check_3d, not in all): docs/model.md section 10
+  points: [[2.0, 0.03], [0.5, 0.02], [1.0, 0.10]]   # cells [H/L, delta1/L] solved in 3D
+  paper: [[2.0, 0.03, 0.428]]   # the paper's eps_phi where it gives one [H/L, delta1/L, eps_phi]
+  layers_plastic: 1         # quadratic tet layers through the half plastic t_p/2 (mid-plane symmetry)
+  layers_film: 2            # ... through each elastomer film (t_e - t_p)/2
+  size_factor: 4.0          # in-plane mesh = this x the cell's mesh sizes (2D at 4: eps_phi within about 5 %)
+  bulk_ratio: 1000.0        # the elastomer's K / mu (reached by continuation from start_bulk_ratio at full pressure)
+  start_bulk_ratio: 10.0    # the soft K / mu the pressure is ramped with
+  load_steps: 4             # the 3D pressure ramp's first increments (the ramp cuts back on failure)
+  convergence:              # the convergence points again with one change each: film 2 -> 4 layers
+    layers_film: 4          # (size_factor: 2.8, the in-plane mesh, not run: its cost, docs/model.md section 12)
+  convergence_points: [[1.0, 0.10]]   # (the only point reaching K at the base resolution)
+  bulk_check: null          # a point [H/L, delta1/L] solved again at 2 K, or null
+  k_bounds: [0.01, 1000.0]  # k_factor range searched for the 2D model's match of the 3D hoop strain

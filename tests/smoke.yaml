@@ -97,3 +97,15 @@ fe_loop:                    # one corrected redesign of the smoke jar (a coarse 
   goal_rms_mm: 0.5
   min_improvement: 0.05
   relaxation: 1.0
+
+load:                       # four recorded pressures: the load-path tables' wiring at half the cost of eight
+  Pbar_N_per_mm: 0.3056
+  path_fractions: [0.25, 0.5, 0.75, 1.0]
+
+two_shape:                  # three rows; P_A inside the smoke's recorded path (1.6 to 6.4 kPa at n_phi = 25)
+  rows: 3
+  pressure_A_kPa: 2.0
+
+inflation:                  # four small frames per movie: the wiring of the movies, not their look
+  frames: 4
+  movie_size: [160, 120]

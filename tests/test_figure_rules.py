@@ -115,6 +115,8 @@ def test_changing_the_ring_plot_reruns_only_the_ring_figure(stamped):
     assert not others, f"a change of plots/ring.py also reruns {sorted(others)}: {jobs}"
 
 
+#: plot modules drawn only by on-demand rules, outside ``all`` (the 3D check, ``snakemake check_3d``)
+ON_DEMAND = {"cell_3d"}
 PLOT_MODULES = sorted(p.stem for p in (ROOT / "src" / "kirigami" / "plots").glob("*.py") if p.stem != "__init__")
 
 
@@ -127,5 +129,7 @@ def test_changing_every_plot_module_reruns_figures_only(stamped):
     data = {rule: sorted(outs) for rule, outs in jobs.items()
             if rule not in GATHERING and not all("/figures/" in o for o in outs)}
     assert not data, f"a change of the plot modules reruns rules that write data: {data}"
-    unused = [m for m in PLOT_MODULES if f"src/kirigami/plots/{m}.py" not in log]
+    unused = [m for m in PLOT_MODULES if f"src/kirigami/plots/{m}.py" not in log and m not in ON_DEMAND]
     assert not unused, f"plot modules no figure rule lists as an input (plot_code): {unused}"
+    rules = "".join(f.read_text() for f in (ROOT / "workflow" / "rules").glob("*.smk"))
+    assert all(f'plot_code("{m}")' in rules for m in ON_DEMAND), ON_DEMAND  # drawn by an on-demand rule

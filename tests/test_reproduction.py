@@ -96,8 +96,8 @@ def test_two_runs_from_scratch_reproduce_and_an_edit_is_caught(tmp_path, capsys)
     assert reproduction.main(args) == 0
     report = json.loads((tmp_path / "report.json").read_text())
     assert report["ok"] and report["counts"]["cells"] == {"reproduced": 3, "total": 3, "failed": []}
-    assert report["counts"]["tables"]["total"] == 1
-    assert "reproduced: 3/3 cells, 1/1 tables within tolerance" in capsys.readouterr().out
+    assert report["counts"]["tables"]["total"] == 2   # cell_strains.csv and its load path, cell_strains_path.csv
+    assert "reproduced: 3/3 cells, 2/2 tables within tolerance" in capsys.readouterr().out
 
     table = tmp_path / "first" / "tables" / "cell_strains.csv"  # a committed value edited by hand
     text = table.read_text().splitlines()
@@ -109,7 +109,7 @@ def test_two_runs_from_scratch_reproduce_and_an_edit_is_caught(tmp_path, capsys)
     assert reproduction.main(args) == 1
     printed = capsys.readouterr().out
     assert "out of tolerance: tables/cell_strains.csv: column eps_phi" in printed
-    assert "NOT reproduced: 3/3 cells, 0/1 tables" in printed
+    assert "NOT reproduced: 3/3 cells, 1/2 tables" in printed
     report = json.loads((tmp_path / "report.json").read_text())
     assert not report["files"]["tables/cell_strains.csv"]["columns"]["eps_phi"]["ok"]
     assert report["files"]["tables/cell_strains.csv"]["columns"]["eps_z"]["ok"]

@@ -70,6 +70,24 @@ SCAN_R0, SCAN_AMPLITUDE, SCAN_WAVE = 57.0, 5.0, 20.0   # r = 57 + 5 sin(z / 20) 
 #   jitter: two fast incommensurate waves (deterministic, no random numbers), up to 0.03 mm
 SCAN_JITTER = [(0.018, 7.31, 0.0), (0.012, 19.77, 1.3)]  # (amplitude mm, wavenumber 1/mm, phase)
 
+# --- two_shape_cylinder.csv / two_shape_barrel.csv: one balloon, two shapes (issue 17), 25 cells around ---------
+#   at P_A = 1.6 kPa (Pbar / 4) a straight cylinder; at P_B = 6.4 kPa a barrel.  Sized inside the spread of the
+#   cell table's load paths (README.md): cells of one eps_phi(P_A) reach eps_phi(P_B) over a band of ~0.05.
+TWO_SHAPE_A_R = 1.075                     # r / R of the cylinder at P_A
+TWO_SHAPE_A_HEIGHT = 175.0                # mm
+TWO_SHAPE_B_R = (1.23, 1.29)              # r / R of the barrel at P_B: at its ends, at its belly
+TWO_SHAPE_B_HEIGHT = 187.0                # mm
+TWO_SHAPE_POINTS = 41
+
+
+def two_shape() -> tuple[np.ndarray, np.ndarray]:
+    """``(cylinder, barrel)``: the ``(r, z)`` profiles at ``P_A`` and ``P_B``."""
+    za = np.linspace(0.0, TWO_SHAPE_A_HEIGHT, TWO_SHAPE_POINTS)
+    zb = np.linspace(0.0, TWO_SHAPE_B_HEIGHT, TWO_SHAPE_POINTS)
+    lo, hi = TWO_SHAPE_B_R
+    rb = R * (lo + (hi - lo) * np.sin(np.pi * zb / TWO_SHAPE_B_HEIGHT))
+    return np.column_stack([np.full_like(za, R * TWO_SHAPE_A_R), za]), np.column_stack([rb, zb])
+
 
 def _smoothstep(t):
     t = np.clip(t, 0.0, 1.0)
@@ -196,5 +214,14 @@ if __name__ == "__main__":
         f"plus a scan's jitter sum a sin(k z + p), (a mm, k 1/mm, p) = {SCAN_JITTER} (0 at base and top).",
         f"Height {SCAN_HEIGHT:g} mm, r/R in [{b[:, 0].min() / R:.3f}, {b[:, 0].max() / R:.3f}] at n_phi = {N_PHI_JAR} "
         "(R = 47.75 mm); 10 rows. Read, it is simplified to targets.tolerance_mm (summary.json: target.preparation)."])
+    cyl, barrel = two_shape()
+    write(out / "two_shape_cylinder.csv", "r,z", cyl, [
+        "Target A of the two-shape design (issue 17): the balloon at P_A = 1.6 kPa (n_phi = 25), mm.",
+        f"A straight cylinder r = {TWO_SHAPE_A_R:g} R, R = {R:.4f} mm, height {TWO_SHAPE_A_HEIGHT:g} mm. "
+        "Made by make_targets.py in this folder."])
+    write(out / "two_shape_barrel.csv", "r,z", barrel, [
+        "Target B of the two-shape design (issue 17): the same balloon at P_B = 6.4 kPa, mm.",
+        f"A barrel r = R ({TWO_SHAPE_B_R[0]:g} + {TWO_SHAPE_B_R[1] - TWO_SHAPE_B_R[0]:g} sin(pi z / "
+        f"{TWO_SHAPE_B_HEIGHT:g})), R = {R:.4f} mm, height {TWO_SHAPE_B_HEIGHT:g} mm. Made by make_targets.py."])
     print(f"jar: {len(j)} points, height {j[-1, 1]:g} mm; hook: {len(h)} points, length {length:.2f} mm; "
           f"bottle_scan: {len(b)} points")

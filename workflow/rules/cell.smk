@@ -38,7 +38,7 @@ rule cell_point:
     benchmark:
         f"{OUT}/benchmarks/cell_point/H{{H}}_d{{d}}.tsv"
     params:
-        cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver"),
+        cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver", load_path=True),
     threads: 1
     resources:
         mem_mb=1500,
@@ -61,7 +61,7 @@ rule cell_field:
     benchmark:
         f"{OUT}/benchmarks/cell_field/H{{H}}_d{{d}}.tsv"
     params:
-        cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver"),
+        cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver", load_path=True),
     resources:
         mem_mb=1500,
         runtime=10,
@@ -76,10 +76,13 @@ rule cell_table:
         expand(f"{OUT}/cells/cell_{{tag}}.json", tag=CELL_TAGS),
     output:
         csv=f"{OUT}/tables/cell_strains.csv",
+        path=f"{OUT}/tables/cell_strains_path.csv",
     log:
         f"{OUT}/logs/cell_table.log",
     benchmark:
         f"{OUT}/benchmarks/cell_table.tsv"
+    params:
+        cfg=section("load", load_path=True),
     resources:
         mem_mb=500,
         runtime=5,

@@ -25,9 +25,14 @@ OUT = config["out_dir"]
 ALL_TARGETS = []
 
 
-def section(*keys):
-    """A plain copy of config sections, used as params so a change reruns the rule."""
-    return {k: kconfig.as_plain(config[k]) for k in keys if k in config}
+def section(*keys, load_path=False):
+    """A plain copy of config sections, used as params so a change reruns the rule.  ``load`` is the pressure
+    only: ``load.path_fractions`` is read by the sweeps that record load paths (``load_path=True``), so a
+    change to it replans those and what reads their tables, nothing else."""
+    out = {k: kconfig.as_plain(config[k]) for k in keys if k in config}
+    if "load" in out and not load_path:
+        out["load"] = {k: v for k, v in out["load"].items() if k != "path_fractions"}
+    return out
 
 
 DESIGNS = [k for k in config["designs"] if k not in ("optimisers", "resolution")]
@@ -45,6 +50,18 @@ def removal_section(name=None):
     """The ``removal`` section without the other removal designs' subsections (``squash``, ``calabash``)."""
     return {"removal": {k: kconfig.as_plain(v) for k, v in config["removal"].items()
                         if k not in REMOVAL_DESIGNS or k == name}}
+
+
+def inflation_params(name, *extra):
+    """The sections design ``name``'s inflation movie reads (with ``load.path_fractions``), the designs, removal
+    designs and balloon cases cut to that one: a change to another design's entry replans nothing of it."""
+    out = section("geometry", "load", "ring", "elastomer", *extra, load_path=True)
+    out.update(designs_section(name))
+    out.update(removal_section(name))
+    balloons = kconfig.as_plain(config.get("balloons", {}))
+    if balloons:
+        out["balloons"] = {**balloons, "cases": {k: v for k, v in balloons.get("cases", {}).items() if k == name}}
+    return out
 
 
 def design_inputs(wildcards):

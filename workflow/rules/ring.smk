@@ -14,7 +14,7 @@ rule ring_point:
     benchmark:
         f"{OUT}/benchmarks/ring_point/d{{d}}.tsv"
     params:
-        cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "ring"),
+        cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "ring", load_path=True),
     threads: 1
     resources:
         mem_mb=5000,
@@ -35,7 +35,7 @@ rule ring_field:
     benchmark:
         f"{OUT}/benchmarks/ring_field/d{{d}}.tsv"
     params:
-        cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "ring"),
+        cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "ring", load_path=True),
     resources:
         mem_mb=5000,
         runtime=20,
@@ -51,12 +51,14 @@ rule ring_table:
         cells=f"{OUT}/tables/cell_strains.csv",
     output:
         csv=f"{OUT}/tables/ring.csv",
+        path=f"{OUT}/tables/ring_path.csv",
     log:
         f"{OUT}/logs/ring_table.log",
     benchmark:
         f"{OUT}/benchmarks/ring_table.tsv"
     params:
         H_over_L=RING["H_over_L"],
+        cfg=section("load", load_path=True),
     resources:
         mem_mb=500,
         runtime=5,

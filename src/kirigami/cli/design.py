@@ -38,6 +38,10 @@ def add_design_arguments(p: argparse.ArgumentParser) -> None:
                    help="cells around n_phi (>= 3; default: the middle of those that cover the radii; a path design "
                         "uses the ring's n_cells)")
     p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--pressure", type=float, dest="pressure_kPa", metavar="KPA",
+                   help="design at this inflation pressure (kPa): the tables are read off the recorded load paths "
+                        "(<table>_path.csv beside each table) at Pbar = P R, linear in Pbar between recorded pressures; "
+                        "a pressure outside the recorded range is refused (default: the study's Pbar, P = Pbar / R)")
     p.add_argument("--cell-table", help="cell strain table (default: <out_dir>/tables/cell_strains.csv of the config "
                                         "if it exists, else the study's, shipped with the package)")
     p.add_argument("--ring-table", help="ring table (default: <out_dir>/tables/ring.csv of the config if it exists, "
@@ -122,6 +126,9 @@ def check_removal(args: argparse.Namespace, bulb_neck: bool) -> None:
                            "resources/targets/squash.csv); for a profile pass --removal strips")
     if args.removal != "none" and args.kind == "path":
         raise RequestError("--removal strips: strips widen the hoop strain of an axisymmetric design; a path has none")
+    if args.removal != "none" and args.pressure_kPa is not None:
+        raise RequestError(f"--pressure with --removal {args.removal}: the strip table records one pressure (the study's "
+                           "Pbar), no load path; design with removal at the study's pressure (drop --pressure)")
     if args.removal != "none" and args.fe_check:
         raise RequestError("--fe-check with --removal: the command's FE-true loop closes plain Eq. 1 designs; the "
                            "workflow's fe_loop rule closes the squash and calabash")
@@ -136,7 +143,7 @@ def run_design_command(args: argparse.Namespace) -> int:
     request = resolve_request(args.target, kind=args.kind, rows=args.rows, n_phi=args.n_phi, config=args.config,
                               cell_table=args.cell_table, ring_table=args.ring_table, name=args.name,
                               methods=args.methods, target_tolerance=args.target_tolerance, smooth=args.smooth,
-                              scale=args.scale, fe_check=args.fe_check)
+                              scale=args.scale, fe_check=args.fe_check, pressure_kPa=args.pressure_kPa)
     for note in request.notes:
         print(f"kirigami design: {note}", file=sys.stderr)
     out = Path(args.out)

@@ -77,6 +77,13 @@ properties:
     required: [Pbar_N_per_mm]
     properties:
       Pbar_N_per_mm: {type: number, exclusiveMinimum: 0, maximum: 10, description: "normalised pressure Pbar = P R in N/mm"}
+      path_fractions:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, exclusiveMinimum: 0, maximum: 1}
+        default: [1.0]
+        description: "fractions of Pbar at which the cell and ring sweeps record their converged state (the load-path tables; 1 is always one)"
 
   mesh:
     type: object
@@ -330,6 +337,29 @@ properties:
         items: {type: string, minLength: 1}
         description: designs/<name>/ folders to render besides the designs and balloons sections (e.g. squash, calabash)
 
+  inflation:
+    type: object
+    additionalProperties: false
+    required: [frames, figure_fractions, movie_size, fps]
+    description: >
+      every design along its load path (rules inflation, inflation_figure, inflation_movie): its shape at each
+      recorded pressure of the load-path tables (shape_P<kPa>.vtp), the figure of its shapes and its movie
+    properties:
+      frames: {type: integer, minimum: 2, maximum: 500, description: "movie frames, evenly spaced in P from 0 (deflated) to the design pressure"}
+      figure_fractions:
+        type: array
+        minItems: 1
+        uniqueItems: true
+        items: {type: number, minimum: 0, maximum: 1}
+        description: "fractions of the design pressure drawn in <name>_inflation.png: 0 (the deflated cylinder) or fractions of load.path_fractions"
+      movie_size:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {type: integer, minimum: 64, maximum: 4096}
+        description: "[width, height] of the movie in pixels"
+      fps: {type: number, exclusiveMinimum: 0, maximum: 60, description: "frames per second of the GIF"}
+
   removal:
     type: object
     additionalProperties: false
@@ -468,6 +498,20 @@ properties:
         description: per design, the segment whose junction is corrected (its ring rows redesigned for the turning the FE adds) when the end error is over correct_above_mm
         additionalProperties: {type: string, minLength: 1}
       correct_above_mm: {type: number, minimum: 0.0, maximum: 1000.0, description: "the whole design's end error (mm) above which the junction is corrected"}
+  two_shape:
+    type: object
+    additionalProperties: false
+    description: "one balloon, two shapes (rules two_shape_design, two_shape_check, two_shape_figure): the rows whose profile follows target_A at pressure_A_kPa and target_B at pressure_B_kPa, on the load-path tables"
+    required: [enabled, name, target_A, target_B, pressure_A_kPa, pressure_B_kPa, rows, n_phi]
+    properties:
+      enabled: {type: boolean, description: "run the two-shape design in the study"}
+      name: {type: string, pattern: "^[A-Za-z0-9_-]+$", description: "folder under designs/ and the figure's name"}
+      target_A: {type: string, description: "r,z profile CSV the balloon takes at pressure_A_kPa"}
+      target_B: {type: string, description: "r,z profile CSV the balloon takes at pressure_B_kPa"}
+      pressure_A_kPa: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "the lower pressure (kPa), inside the recorded load path"}
+      pressure_B_kPa: {type: number, exclusiveMinimum: 0, maximum: 1000, description: "the higher pressure (kPa), inside the recorded load path"}
+      rows: {type: integer, minimum: 1, maximum: 100, description: "kirigami rows n_z"}
+      n_phi: {type: integer, minimum: 3, maximum: 500, description: "cells around (R = n_phi L / 2 pi)"}
   reproduction:
     type: object
     additionalProperties: false
@@ -493,3 +537,57 @@ properties:
         oneOf:
           - {type: "null"}
           - {type: array, minItems: 2, maxItems: 2, items: {type: number, exclusiveMinimum: 0}}
+  cell_3d:
+    type: object
+    additionalProperties: false
+    description: >
+      on-demand 3D check of the sheet model (issue 18; snakemake target check_3d, not part of all): a layered
+      periodic cell with the elastomer bonded to the plastic and filling the slits, no interface spring
+    required: [points, paper, layers_plastic, layers_film, size_factor, bulk_ratio, start_bulk_ratio, load_steps,
+               convergence, bulk_check, k_bounds]
+    properties:
+      points:
+        type: array
+        minItems: 1
+        items: {$ref: "#/$defs/cell_point"}
+        description: cells [H/L, delta1/L] solved in 3D
+      paper:
+        type: array
+        description: "the paper's eps_phi where it gives one: [H/L, delta1/L, eps_phi]"
+        items:
+          type: array
+          prefixItems:
+            - {$ref: "#/$defs/H_over_L"}
+            - {$ref: "#/$defs/delta1_over_L"}
+            - {type: number, minimum: 0, maximum: 5}
+          minItems: 3
+          maxItems: 3
+          items: false
+      layers_plastic: {type: integer, minimum: 1, maximum: 8, description: "quadratic tet layers through the half plastic t_p/2"}
+      layers_film: {type: integer, minimum: 1, maximum: 16, description: "quadratic tet layers through each elastomer film (t_e - t_p)/2"}
+      size_factor: {type: number, minimum: 0.25, maximum: 8, description: "in-plane mesh sizes = this x the mesh section's"}
+      bulk_ratio: {type: number, minimum: 10, maximum: 1000000, description: "the elastomer's bulk modulus over mu, K / mu"}
+      start_bulk_ratio: {type: number, minimum: 1, maximum: 1000000, description: "the K / mu the pressure is ramped with before K is raised to bulk_ratio"}
+      load_steps: {type: integer, minimum: 1, maximum: 1000, description: "first increments of the 3D pressure ramp"}
+      convergence:
+        type: object
+        additionalProperties: false
+        description: each point solved again with one of these changes (the strains compared with the base run)
+        properties:
+          layers_film: {type: integer, minimum: 1, maximum: 16}
+          size_factor: {type: number, minimum: 0.25, maximum: 8}
+      convergence_points:
+        type: array
+        items: {$ref: "#/$defs/cell_point"}
+        description: the points of the convergence runs (default every point)
+      bulk_check:
+        description: the point solved again with twice the bulk modulus, or null for none
+        oneOf:
+          - {type: "null"}
+          - {$ref: "#/$defs/cell_point"}
+      k_bounds:
+        type: array
+        minItems: 2
+        maxItems: 2
+        items: {type: number, exclusiveMinimum: 0, maximum: 1000000}
+        description: k_factor range searched for the 2D model's match of the 3D hoop strain

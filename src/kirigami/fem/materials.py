@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-EYE = np.eye(2)
+from kirigami.fem.tensors import cross, identity4, outer
 
 
 def det2(F: np.ndarray) -> np.ndarray:
@@ -29,22 +29,6 @@ def det2(F: np.ndarray) -> np.ndarray:
 def inv_transpose2(F: np.ndarray, J: np.ndarray) -> np.ndarray:
     """``F^-T`` of a batch of 2x2 tensors with determinant ``J``."""
     return np.array([[F[1, 1], -F[1, 0]], [-F[0, 1], F[0, 0]]]) / J
-
-
-def _identity4(shape) -> np.ndarray:
-    """``delta_ab delta_df`` as ``I4[a, d, b, f]`` broadcast to ``shape``."""
-    I4 = np.einsum("ab,df->adbf", EYE, EYE)
-    return np.broadcast_to(I4.reshape(2, 2, 2, 2, *([1] * len(shape))), (2, 2, 2, 2, *shape))
-
-
-def _outer(X: np.ndarray, Y: np.ndarray) -> np.ndarray:
-    """``X[a, d] Y[b, f]``."""
-    return np.einsum("ad...,bf...->adbf...", X, Y)
-
-
-def _cross(X: np.ndarray, Y: np.ndarray) -> np.ndarray:
-    """``X[a, f] Y[b, d]`` (the derivative pattern of ``F^-T``)."""
-    return np.einsum("af...,bd...->adbf...", X, Y)
 
 
 @dataclass(frozen=True)
@@ -90,7 +74,7 @@ class NeoHookePlaneStress:
         J = det2(F)
         iFT = inv_transpose2(F, J)
         lnJ = np.log(J)
-        A = self.mu * _identity4(F.shape[2:]) + (self.mu - self.lam_star * lnJ) * _cross(iFT, iFT) + self.lam_star * _outer(iFT, iFT)
+        A = self.mu * identity4(F.shape[2:], 2) + (self.mu - self.lam_star * lnJ) * cross(iFT, iFT) + self.lam_star * outer(iFT, iFT)
         return self.t * A
 
 
@@ -139,8 +123,8 @@ class GentMembrane:
 
     def hessian(self, F: np.ndarray) -> np.ndarray:
         J, G, iFT, S = self._G_S(F)
-        A = G * (_identity4(F.shape[2:]) + (2.0 * _outer(iFT, iFT) + _cross(iFT, iFT)) / J**2)
-        A = A + (2.0 * G**2 / (self.mu * self.Jm)) * _outer(S, S)
+        A = G * (identity4(F.shape[2:], 2) + (2.0 * outer(iFT, iFT) + cross(iFT, iFT)) / J**2)
+        A = A + (2.0 * G**2 / (self.mu * self.Jm)) * outer(S, S)
         return self.t * A
 
 

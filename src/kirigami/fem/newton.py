@@ -10,7 +10,10 @@ starts with ``load_steps`` equal increments, grows the increment after easy
 steps, halves it after a failed one (the *cut-back*), and predicts each step's
 start by extrapolating the last two converged states.  A step short of the full
 load is only a way to the next one, so it stops at the looser ``path_rtol``; the
-last step converges to ``rtol``.  A ramp that cannot go on
+last step converges to ``rtol``.  A ramp may be given *stops*: load factors it
+must land on (an increment never steps over one), where it converges to ``rtol``
+as at full load and marks the step ``stop = True``: the recorded states of a
+load path.  A ramp that cannot go on
 (increment below ``min_increment``, or more than ``max_cutbacks`` cut-backs)
 ends with ``converged = False`` and the last load it reached.
 """
@@ -129,20 +132,33 @@ def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict,
     return False, z, s.max_iter, rnorm, f"no convergence in {s.max_iter} iterations"
 
 
-def solve_path(problem, z0: np.ndarray, s: NewtonSettings, describe=None) -> PathResult:
-    """Ramp the load factor from 0 to 1; ``describe(z)`` gives the quantities logged per step."""
+def load_stops(stops) -> np.ndarray:
+    """The sorted load factors of ``stops`` in ``(0, 1]``, with the full load 1 always among them."""
+    out = np.unique(np.append(np.asarray(stops, dtype=float), 1.0))
+    if out[0] <= 0.0 or out[-1] > 1.0:
+        raise ValueError(f"load stops {list(stops)}: each must be in (0, 1]")
+    return out
+
+
+def solve_path(problem, z0: np.ndarray, s: NewtonSettings, describe=None, stops=()) -> PathResult:
+    """Ramp the load factor from 0 to 1 through the load factors ``stops``; ``describe(z)`` gives the
+    quantities logged per step."""
     z, lam, dlam = z0.copy(), 0.0, 1.0 / s.load_steps
+    marks = load_stops(stops)
     prev: tuple[float, np.ndarray] | None = None
     out = PathResult(z=z, converged=False, load=0.0)
     solver = linsolve.DirectSolver(s.linear_solver)
     while lam < 1.0 - 1e-12:
-        target = min(1.0, lam + dlam)
+        stop = marks[marks > lam + 1e-12][0]
+        target = min(stop, lam + dlam)
+        at_stop = target >= stop - 1e-12
+        target = stop if at_stop else target
         starts = [z]
         if prev is not None:
             guess = z + (z - prev[1]) * (target - lam) / (lam - prev[0])
             if np.isfinite(problem.energy(guess, target)):
                 starts.insert(0, guess)
-        step_settings = s if target >= 1.0 else replace(s, rtol=max(s.rtol, s.path_rtol))
+        step_settings = s if at_stop else replace(s, rtol=max(s.rtol, s.path_rtol))
         for start in starts:
             ok, z_new, its, res, reason = newton(problem, start, target, step_settings, out.timing, solver)
             out.iterations += its
@@ -150,12 +166,12 @@ def solve_path(problem, z0: np.ndarray, s: NewtonSettings, describe=None) -> Pat
                 break
         if ok:
             prev, z, lam = (lam, z), z_new, target
-            step = {"load": lam, "iterations": its, "residual": res}
+            step = {"load": lam, "iterations": its, "residual": res, "stop": bool(at_stop)}
             if describe is not None:
                 step.update(describe(z))
             out.steps.append(step)
             log.info("load %.4f converged in %d iterations, |r| = %.2e %s", lam, its, res,
-                     " ".join(f"{k}={v:.5g}" for k, v in step.items() if k not in ("load", "iterations", "residual")))
+                     " ".join(f"{k}={v:.5g}" for k, v in step.items() if k not in ("load", "iterations", "residual", "stop")))
             if its <= 4:
                 dlam = min(2.0 * dlam, 1.0)
             elif its <= 8:

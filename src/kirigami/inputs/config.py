@@ -9,6 +9,8 @@ what is allowed.  Both run before any compute, from the Snakefile and from the c
 
 from __future__ import annotations
 
+import math
+
 from pathlib import Path
 from typing import Any
 
@@ -137,6 +139,34 @@ def _check_ordered(cfg: dict) -> None:
                           f"allowed: a number in ({ex['eps_phi']}, {ex['eps_phi_e']}]")
 
 
+def _check_two_shape(cfg: dict) -> None:
+    """The two-shape design: P_A < P_B, both inside the load path the sweeps record
+    (``load.path_fractions`` of ``Pbar``, at the design's ``R``), both targets valid profiles."""
+    spec = cfg.get("two_shape")
+    if not spec or not spec.get("enabled", False):
+        return
+    P_A, P_B = spec["pressure_A_kPa"], spec["pressure_B_kPa"]
+    if not P_A < P_B:
+        raise ConfigError(f"config field 'two_shape.pressure_A_kPa' = {P_A} must be below two_shape.pressure_B_kPa "
+                          f"= {P_B}; allowed: 0 < pressure_A_kPa < pressure_B_kPa")
+    R = spec["n_phi"] * cfg["geometry"]["L_mm"] / (2 * math.pi)
+    fr = cfg["load"].get("path_fractions", [1.0])
+    lo, hi = 1e3 * min(fr) * cfg["load"]["Pbar_N_per_mm"] / R, 1e3 * cfg["load"]["Pbar_N_per_mm"] / R
+    for k, P in (("A", P_A), ("B", P_B)):
+        if not lo * (1 - 1e-9) <= P <= hi * (1 + 1e-9):
+            raise ConfigError(f"config field 'two_shape.pressure_{k}_kPa' = {P}: with n_phi = {spec['n_phi']} "
+                              f"(R = {R:.2f} mm) the load path is recorded from {lo:.4g} to {hi:.4g} kPa "
+                              "(load.path_fractions of load.Pbar_N_per_mm); allowed: a pressure in that range")
+        path = resolve_path(spec[f"target_{k}"])
+        if not path.is_file():
+            raise ConfigError(f"config field 'two_shape.target_{k}' = {spec[f'target_{k}']!r}: no such file; "
+                              "allowed: an existing 'r,z' profile CSV")
+        try:
+            load_target(path, "axisymmetric")
+        except TargetError as e:
+            raise ConfigError(f"config field 'two_shape.target_{k}': {e}; allowed: an 'r,z' profile CSV") from None
+
+
 def check_config(cfg: dict) -> None:
     """Cross-field checks the schema cannot express; raises :class:`ConfigError` naming the config key(s).
 
@@ -149,6 +179,7 @@ def check_config(cfg: dict) -> None:
     _check_grid_points(cfg)
     check_cells_feasible(cfg)
     _check_designs(cfg)
+    _check_two_shape(cfg)
 
 
 def validate(cfg: dict) -> dict:

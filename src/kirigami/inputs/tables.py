@@ -49,7 +49,7 @@ class TableError(ValueError):
     """A strain table that cannot be used; the message names the file and the problem."""
 
 
-def _read(path: str | Path, columns: tuple[str, ...], keys: tuple[str, ...], what: str) -> pd.DataFrame:
+def read_table(path: str | Path, columns: tuple[str, ...], keys: tuple[str, ...], what: str) -> pd.DataFrame:
     """Columns ``columns`` of the CSV ``path``; ``keys`` must be finite everywhere, the
     other numeric columns wherever ``converged`` is true."""
     path = Path(path)
@@ -172,7 +172,7 @@ def _grid(df: pd.DataFrame, path: str | Path, what: str) -> tuple[np.ndarray, np
     return Hs, ds, df
 
 
-def _grid_table(df: pd.DataFrame, path: str | Path, what: str) -> CellTable:
+def grid_table(df: pd.DataFrame, path: str | Path, what: str) -> CellTable:
     """The strains of a grid file as a :class:`CellTable` (failed points logged and excluded)."""
     Hs, ds, df = _grid(df, path, what)
     shape = (Hs.size, ds.size)
@@ -188,7 +188,7 @@ def _grid_table(df: pd.DataFrame, path: str | Path, what: str) -> CellTable:
 
 def load_cell_table(path: str | Path) -> CellTable:
     """Read ``cell_strains.csv``; refuse a grid that is not full and rectangular."""
-    return _grid_table(_read(path, CELL_COLUMNS, ("H_over_L", "delta1_over_L"), "cell table"), path, "cell table")
+    return grid_table(read_table(path, CELL_COLUMNS, ("H_over_L", "delta1_over_L"), "cell table"), path, "cell table")
 
 
 @dataclass(frozen=True)
@@ -218,11 +218,11 @@ class StripTable:
 def load_strip_table(path: str | Path) -> StripTable:
     """Read ``strip_strains.csv``; refuse a grid that is not full and rectangular or a width that is not >= 0."""
     what = "strip table"
-    df = _read(path, STRIP_COLUMNS, ("H_over_L", "delta1_over_L", "strip_width_mm"), what)
+    df = read_table(path, STRIP_COLUMNS, ("H_over_L", "delta1_over_L", "strip_width_mm"), what)
     if (df["strip_width_mm"] < 0).any():
         k = int(np.flatnonzero((df["strip_width_mm"] < 0).to_numpy())[0])
         raise TableError(f"{what} {path}, data line {k + 1}: strip_width_mm = {df['strip_width_mm'].iloc[k]:g} < 0")
-    cells = _grid_table(df, path, what)
+    cells = grid_table(df, path, what)
     width = _grid(df, path, what)[2]["strip_width_mm"].to_numpy().reshape(cells.eps_z.shape)
     return StripTable(cells, width)
 
@@ -301,7 +301,14 @@ def load_ring_table(path: str | Path, H_over_L: float, stiff_delta1_over_L: floa
     every cell is the same and the ring is straight by symmetry: the FE's
     value there (round-off) is replaced by 0, so that a straight row exists.
     """
-    df = _read(path, RING_COLUMNS, ("delta1_over_L",), "ring table").sort_values("delta1_over_L")
+    return ring_table_from_frame(read_table(path, RING_COLUMNS, ("delta1_over_L",), "ring table"), path, H_over_L,
+                                 stiff_delta1_over_L)
+
+
+def ring_table_from_frame(df: pd.DataFrame, path: str | Path, H_over_L: float,
+                          stiff_delta1_over_L: float | None = None) -> RingTable:
+    """The :class:`RingTable` of the lines ``df`` of a ring table (read from ``path``; see :func:`load_ring_table`)."""
+    df = df.sort_values("delta1_over_L")
     d = df["delta1_over_L"].to_numpy()
     if np.any(np.diff(d) <= 0):
         raise TableError(f"ring table {path}: delta1/L values repeat")

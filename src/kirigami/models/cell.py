@@ -68,6 +68,11 @@ def with_interface(cfg: dict, law: str | None = None, k_factor: float | None = N
     return {**cfg, "interface": iface}
 
 
+def path_fractions(cfg: dict) -> tuple[float, ...]:
+    """The fractions of ``Pbar`` at which a load path records its state (``load.path_fractions``; 1 is always one)."""
+    return tuple(cfg["load"].get("path_fractions", (1.0,)))
+
+
 def cell_problem(cfg: dict, sheet_mesh) -> SheetProblem:
     """The cell's total potential on ``sheet_mesh`` with the config's materials and pressure."""
     ext = cylinder_pressure(cfg["load"]["Pbar_N_per_mm"], sheet_mesh.width, sheet_mesh.height)
@@ -93,8 +98,9 @@ class Solved:
         return self.problem.nodal_fields(self.z)
 
 
-def inflate_state(cfg: dict, problem: SheetProblem, describe, header: dict, setup_s: float) -> Solved:
-    """Ramp the load to ``Pbar`` on ``problem``: the record a sweep point writes, with the final state.
+def inflate_state(cfg: dict, problem: SheetProblem, describe, header: dict, setup_s: float, stops=()) -> Solved:
+    """Ramp the load to ``Pbar`` on ``problem`` through the load factors ``stops``: the record a sweep point
+    writes, with the final state.
 
     ``header`` (the point's parameters) first, then the outcome (``converged``,
     ``reason``, ``load_reached``), the cost, the whole load path with the
@@ -103,7 +109,7 @@ def inflate_state(cfg: dict, problem: SheetProblem, describe, header: dict, setu
     """
     t1 = time.perf_counter()
     settings = NewtonSettings.from_config(cfg["solver"])
-    path = solve_path(problem, problem.z0, settings, describe=describe)
+    path = solve_path(problem, problem.z0, settings, describe=describe, stops=stops)
     Pbar = cfg["load"]["Pbar_N_per_mm"]
     keys = list(describe(problem.z0))
     record = {
@@ -120,7 +126,7 @@ def inflate_state(cfg: dict, problem: SheetProblem, describe, header: dict, setu
         "setup_s": setup_s,
         "solve_s": time.perf_counter() - t1,
         "timing": path.timing,
-        "path": [{"Pbar_N_per_mm": s["load"] * Pbar, **{k: s[k] for k in keys}} for s in path.steps],
+        "path": [{"Pbar_N_per_mm": s["load"] * Pbar, "stop": s["stop"], **{k: s[k] for k in keys}} for s in path.steps],
     }
     record.update(describe(path.z) if path.converged else dict.fromkeys(keys))
     if not path.converged:
@@ -133,15 +139,16 @@ def inflate(cfg: dict, problem: SheetProblem, describe, header: dict, setup_s: f
     return inflate_state(cfg, problem, describe, header, setup_s).record
 
 
-def solve_cell_state(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh=None) -> Solved:
-    """Inflate one cell to ``Pbar``: the record of the database (strains, path, cost) and the final state."""
+def solve_cell_state(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh=None, stops=()) -> Solved:
+    """Inflate one cell to ``Pbar`` (through the load factors ``stops``): the record of the database (strains,
+    path, cost) and the final state."""
     t0 = time.perf_counter()
     if sheet_mesh is None:
         sheet_mesh = build_mesh(cfg, H_over_L, d1_over_L)
     problem = cell_problem(cfg, sheet_mesh)
     log.info("cell H/L=%.3f delta1/L=%.3f: %d unknowns, %d triangles", H_over_L, d1_over_L, problem.n, sheet_mesh.mesh.t.shape[1])
     header = {"H_over_L": H_over_L, "delta1_over_L": d1_over_L}
-    return inflate_state(cfg, problem, lambda z: strains(problem, z), header, time.perf_counter() - t0)
+    return inflate_state(cfg, problem, lambda z: strains(problem, z), header, time.perf_counter() - t0, stops)
 
 
 def solve_cell(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh=None) -> dict:
@@ -149,12 +156,12 @@ def solve_cell(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh=None) ->
     return solve_cell_state(cfg, H_over_L, d1_over_L, sheet_mesh).record
 
 
-def point_state(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh) -> Solved:
+def point_state(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh, stops=()) -> Solved:
     """One grid point of a sweep on its mesh: :func:`solve_cell_state` with the interface and elastomer named.
 
     A point that does not converge has ``converged = false`` and null strains, never a number.
     """
-    solved = solve_cell_state(cfg, H_over_L, d1_over_L, sheet_mesh=sheet_mesh)
+    solved = solve_cell_state(cfg, H_over_L, d1_over_L, sheet_mesh=sheet_mesh, stops=stops)
     solved.record["k_factor"] = cfg["interface"]["k_factor"]
     solved.record["interface_law"] = cfg["interface"]["law"]
     solved.record["elastomer_model"] = cfg["elastomer"]["model"]

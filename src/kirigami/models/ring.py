@@ -83,15 +83,17 @@ def ring_strains(problem: SheetProblem, sheet: geometry.Sheet, z: np.ndarray) ->
     return {"eps_phi": float(lam_phi - 1), "eps_z": float(lam_z - 1), "gamma": float(gamma), "dtheta_rad": float(-a / (R * lam_phi))}
 
 
-def solve_ring_state(cfg: dict, d1_over_L: float, stiff_at: int = 0, **sheet_kw) -> Solved:
-    """Inflate the ring to ``Pbar``: the record of the ring table (strains, bending, path, cost) and the final state."""
+def solve_ring_state(cfg: dict, d1_over_L: float, stiff_at: int = 0, stops=(), **sheet_kw) -> Solved:
+    """Inflate the ring to ``Pbar`` (through the load factors ``stops``): the record of the ring table (strains,
+    bending, path, cost) and the final state."""
     t0 = time.perf_counter()
     sheet = ring_sheet(cfg, d1_over_L, stiff_at=stiff_at, **sheet_kw)
     sm = mesh_sheet(sheet, periodic_y=True, **MeshSizes.from_config(cfg["mesh"]).as_kwargs())
     problem = ring_problem(cfg, sm, sheet)
     log.info("ring d=%.3f stiff cell %d: %d unknowns, %d triangles", d1_over_L, stiff_at, problem.n, sm.mesh.t.shape[1])
     header = {"delta1_over_L": d1_over_L, "stiff_cell": stiff_at}
-    return inflate_state(cfg, problem, lambda z: ring_strains(problem, sheet, z), header, time.perf_counter() - t0)
+    return inflate_state(cfg, problem, lambda z: ring_strains(problem, sheet, z), header, time.perf_counter() - t0,
+                         stops)
 
 
 def solve_ring(cfg: dict, d1_over_L: float, stiff_at: int = 0, **sheet_kw) -> dict:

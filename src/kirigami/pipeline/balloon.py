@@ -102,8 +102,9 @@ def design_balloon(target: str | Path, kind: str | None = None, rows: int | None
                    **options) -> BalloonDesign:
     """Design a balloon for ``target`` (a CSV profile or path, or an SVG drawing).  ``options``: those of
     :func:`~kirigami.pipeline.request.resolve_request` (``config``, ``cell_table``, ``ring_table``, ``name``,
-    ``methods``, ``target_tolerance``, ``smooth``, ``scale``).  Raises the same errors, with the same
-    messages, as ``kirigami design``; the choices made for the user are in ``.request.notes``."""
+    ``methods``, ``target_tolerance``, ``smooth``, ``scale``; ``pressure_kPa``: design at that pressure).
+    Raises the same errors, with the same messages, as ``kirigami design``; the choices made for the user
+    are in ``.request.notes``."""
     request = resolve_request(target, kind=kind, rows=rows, n_phi=n_phi, **options)
     t = request.loaded
     design = build_design(request.spec, t.target, t.cells, t.ring)

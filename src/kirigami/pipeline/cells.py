@@ -11,6 +11,7 @@ from kirigami.files import write_csv, write_json
 from kirigami.geometry.mesh import load_mesh, save_mesh
 from kirigami.models import cell, convergence
 from kirigami.models.cell import Solved
+from kirigami.models.load_path import path_table
 from kirigami.pipeline.step import records
 
 def grid_point(wildcards) -> tuple[float, float]:
@@ -29,17 +30,26 @@ def cell_mesh(smk) -> None:
     save_mesh(smk.output[0], cell.build_mesh(smk.params.cfg, *grid_point(smk.wildcards)))
 
 
+def sweep_point(cfg: dict, wildcards, mesh_file) -> Solved:
+    """A grid point of the cell sweep on its mesh, its load path recorded at ``load.path_fractions``."""
+    return cell.point_state(cfg, *grid_point(wildcards), load_mesh(mesh_file), stops=cell.path_fractions(cfg))
+
+
 def cell_point(smk) -> None:
-    write_solved(cell.point_state(smk.params.cfg, *grid_point(smk.wildcards), load_mesh(smk.input[0])), smk.output[0])
+    write_solved(sweep_point(smk.params.cfg, smk.wildcards, smk.input[0]), smk.output[0])
 
 
 def cell_field(smk) -> None:
-    solved = cell.point_state(smk.params.cfg, *grid_point(smk.wildcards), load_mesh(smk.input[0]))
+    solved = sweep_point(smk.params.cfg, smk.wildcards, smk.input[0])
     write_solved(solved, smk.output.json, smk.output.vtu)
 
 
 def cell_table(smk) -> None:
-    write_csv(smk.output.csv, cell.gather_table(records(smk.input)))
+    recs = records(smk.input)
+    load = smk.params.cfg["load"]
+    write_csv(smk.output.path, path_table(recs, ("H_over_L", "delta1_over_L"), ("eps_z", "eps_phi", "gamma"),
+                                          cell.path_fractions(smk.params.cfg), load["Pbar_N_per_mm"]))
+    write_csv(smk.output.csv, cell.gather_table(recs))
 
 
 def mesh_convergence(smk) -> None:

@@ -23,6 +23,7 @@ from kirigami.design.shapes import axisymmetric_shape, path_shape
 from kirigami.design.summary import reach_warnings, summary
 from kirigami.files import atomic_path, write_csv, write_json
 from kirigami.geometry.cut_file import write_svg
+from kirigami.inputs.pressure_tables import cell_table_at, path_table_of, ring_table_at
 from kirigami.inputs.tables import CellTable, RingTable, load_cell_table, load_ring_table
 from kirigami.inputs.targets import Target, TargetSettings, load_target
 from kirigami.pipeline.figure_files import save_figure
@@ -47,15 +48,25 @@ class DesignInputs:
     tables: dict[str, tuple] = field(default_factory=dict)
 
 
-def load_design_inputs(spec: DesignSpec, target_path, cell_table=None, ring_table=None) -> DesignInputs:
-    """The target of ``spec.kind``, the cell table when given and the ring table of a path design."""
+def load_design_inputs(spec: DesignSpec, target_path, cell_table=None, ring_table=None,
+                       at_pressure: bool = False) -> DesignInputs:
+    """The target of ``spec.kind``, the cell table when given and the ring table of a path design.
+
+    ``at_pressure``: the tables at the spec's ``Pbar`` from the load-path tables beside them
+    (:mod:`kirigami.inputs.pressure_tables`), instead of the one-pressure tables themselves.
+    """
     inputs = DesignInputs(load_target(target_path, spec.kind, spec.target))
+    Pbar = spec.Pbar_N_per_mm
     if cell_table is not None:
-        inputs.cells = load_cell_table(cell_table)
-        inputs.tables["cell"] = (cell_table, inputs.cells)
+        source = path_table_of(cell_table) if at_pressure else cell_table
+        inputs.cells = cell_table_at(source, Pbar) if at_pressure else load_cell_table(cell_table)
+        inputs.tables["cell"] = (source, inputs.cells)
     if ring_table is not None and spec.kind == "path":
-        inputs.ring = load_ring_table(ring_table, spec.ring.H_over_L, spec.ring.stiff_delta1_over_L)
-        inputs.tables["ring"] = (ring_table, inputs.ring)
+        source = path_table_of(ring_table) if at_pressure else ring_table
+        ring = spec.ring
+        inputs.ring = (ring_table_at(source, Pbar, ring.H_over_L, ring.stiff_delta1_over_L) if at_pressure
+                       else load_ring_table(ring_table, ring.H_over_L, ring.stiff_delta1_over_L))
+        inputs.tables["ring"] = (source, inputs.ring)
     return inputs
 
 

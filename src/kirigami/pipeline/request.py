@@ -15,6 +15,7 @@ and what is allowed.  :func:`staged_design` then designs into a folder atomicall
 
 from __future__ import annotations
 
+import math
 import os
 import shutil
 import tempfile
@@ -30,6 +31,8 @@ from kirigami.files import log
 from kirigami.inputs import config as kconfig
 from kirigami.inputs.config import ROOT
 from kirigami.inputs.packaged import TABLES, packaged_config, packaged_table
+from kirigami.inputs.pressure_tables import (PressureError, cell_path_frame, path_table_of, recorded_pressures,
+                                             ring_path_frame)
 from kirigami.pipeline.design import (DesignInputs, design_figure_files, design_warnings, load_design_inputs,
                                       write_design)
 
@@ -149,11 +152,37 @@ def _tables(kind: str, cell: Path, ring: Path, fe_check: bool, n_phi: int | None
     return (cell if cell.is_file() else None), existing_file(ring, "ring table (--ring-table)")
 
 
+def pressure_Pbar(pressure_kPa: float, n_phi: int, L: float) -> float:
+    """``Pbar = P R`` (N/mm) of the pressure ``P`` (kPa) in a balloon of ``n_phi`` cells, ``R = n_phi L / 2 pi``."""
+    return pressure_kPa * 1e-3 * n_phi * L / (2.0 * math.pi)
+
+
+def _inputs_at(cfg: dict, name: str, kind: str, rows, n_phi: int, target: Path, cell, ring, pressure_kPa):
+    """The spec (``Pbar`` of ``pressure_kPa`` at ``n_phi`` when given) and its target and tables, read once."""
+    if pressure_kPa is not None:
+        if not pressure_kPa > 0:
+            raise RequestError(f"--pressure {pressure_kPa:g}: the pressure must be > 0 kPa")
+        cfg["load"]["Pbar_N_per_mm"] = pressure_Pbar(pressure_kPa, n_phi, cfg["geometry"]["L_mm"])
+    spec = DesignSpec.from_config(name, kind, rows, n_phi, cfg)
+    try:
+        return spec, load_design_inputs(spec, target, cell, ring, at_pressure=pressure_kPa is not None)
+    except PressureError as e:
+        P = recorded_pressures((cell_path_frame if kind == "axisymmetric" else ring_path_frame)(
+            path_table_of(cell if kind == "axisymmetric" else ring)))
+        R = spec.R
+        raise RequestError(f"--pressure {pressure_kPa:g}: with n_phi = {n_phi} (R = {R:.2f} mm) the tables record "
+                           f"{1e3 * P[0] / R:.3g} to {1e3 * P[-1] / R:.3g} kPa ({e})") from None
+
+
 def resolve_request(target: str | Path, *, kind: str | None = None, rows: int | None = None, n_phi: int | None = None,
                     config: str | Path | None = None, cell_table=None, ring_table=None, name: str | None = None,
                     methods=None, target_tolerance: float | None = None, smooth: float | None = None,
-                    scale: float | None = None, fe_check: bool = False) -> DesignRequest:
-    """Every choice of a design request made and checked (see the module); nothing is optimised yet."""
+                    scale: float | None = None, fe_check: bool = False, pressure_kPa: float | None = None) -> DesignRequest:
+    """Every choice of a design request made and checked (see the module); nothing is optimised yet.
+
+    ``pressure_kPa``: design at that pressure, the tables read off the load-path tables at its
+    ``Pbar = P R`` (:mod:`kirigami.inputs.pressure_tables`); with ``n_phi`` chosen here, the choice and
+    the tables are made consistent (``R`` depends on ``n_phi``)."""
     cfg = kconfig.load(config or default_config())
     target = existing_file(target, "target file")
     if kind is not None and kind not in KINDS:
@@ -165,12 +194,24 @@ def resolve_request(target: str | Path, *, kind: str | None = None, rows: int | 
     set_options(cfg, methods, target_tolerance, smooth, scale)
     name = name or target.stem
     # how the target and tables are read does not depend on the counts: read them once, with a probe's spec
-    probe = DesignSpec.from_config(name, kind, rows or 1, n_phi or n_ring, cfg)
-    inputs = load_design_inputs(probe, target, cell, ring)
+    # (at a given pressure the tables depend on n_phi through R: read again until the choice settles)
+    probe_n = n_phi or n_ring
+    probe, inputs = _inputs_at(cfg, name, kind, rows or 1, probe_n, target, cell, ring, pressure_kPa)
     sizing = suggest_sizing(inputs.target, probe.L, inputs.cells, inputs.ring, n_ring)
+    for _ in range(4 if pressure_kPa is not None and n_phi is None else 0):
+        if sizing.n_phi == probe_n:
+            break
+        probe_n = sizing.n_phi
+        probe, inputs = _inputs_at(cfg, name, kind, rows or 1, probe_n, target, cell, ring, pressure_kPa)
+        sizing = suggest_sizing(inputs.target, probe.L, inputs.cells, inputs.ring, n_ring)
     chosen = {"rows": rows or sizing.rows, "n_phi": n_phi or sizing.n_phi}
     missing = [f"--{k.replace('_', '-')} {chosen[k]}" for k, given in (("rows", rows), ("n_phi", n_phi)) if given is None]
     notes = [f"{sizing.describe(kind)}; using {' '.join(missing)}"] if missing else []
+    if chosen["n_phi"] != probe_n:
+        probe, inputs = _inputs_at(cfg, name, kind, rows or 1, chosen["n_phi"], target, cell, ring, pressure_kPa)
+    if pressure_kPa is not None:
+        notes.append(f"at {pressure_kPa:g} kPa: Pbar = {cfg['load']['Pbar_N_per_mm']:.5g} N/mm, the tables read "
+                     f"off the load paths ({', '.join(str(v[0]) for v in inputs.tables.values())})")
     spec = DesignSpec.from_config(name, kind, chosen["rows"], chosen["n_phi"], cfg)
     spec.check()
     return DesignRequest(name, kind, target, cell, ring, cfg, chosen["rows"], chosen["n_phi"], sizing, spec, inputs,

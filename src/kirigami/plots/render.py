@@ -190,6 +190,17 @@ def _add_title(p: pv.Plotter, title: str, target, centre_line) -> None:
         p.add_text(title, position="upper_left", font_size=14, color="black")
 
 
+def set_view(p: pv.Plotter, margin: float) -> None:
+    """The renders' view: from ``-y`` (the ``x-z`` plane), 10 deg above and 12 deg round, parallel
+    projection, the scene's bounds filling the window but for ``margin``."""
+    p.camera_position = "xz"
+    p.camera.elevation = 10.0
+    p.camera.azimuth = -12.0
+    p.enable_parallel_projection()
+    p.reset_camera()
+    p.camera.parallel_scale *= margin
+
+
 def render_design(shape: pv.PolyData, cut: dict, L: float, target=None, centre_line=None, title: str = "",
                   window=WINDOW) -> np.ndarray:
     """The picture of the deflated cylinder with its cuts beside the inflated ``shape``, as an image array.
@@ -213,12 +224,7 @@ def render_design(shape: pv.PolyData, cut: dict, L: float, target=None, centre_l
     _add_labels(p, x0, R, lo, hi, size)
     _add_title(p, title, target, centre_line)
     p.enable_anti_aliasing("ssaa")
-    p.camera_position = "xz"
-    p.camera.elevation = 10.0
-    p.camera.azimuth = -12.0
-    p.enable_parallel_projection()
-    p.reset_camera()
-    p.camera.parallel_scale *= 1.08
+    set_view(p, 1.08)
     img = p.screenshot(return_img=True)
     p.close()
     return img

@@ -1,0 +1,119 @@
+"""The 3D check of the sheet model: the bonded 3D cell against the 2D two-field cell and the paper.
+
+For each point ``(H/L, delta1/L)``: the 3D strains (:mod:`kirigami.models.cell3d`), the 2D
+model's at ``k_factor = 1``, the paper's ``eps_phi`` where it gives one, and the
+``k_factor`` at which the 2D model's hoop strain equals the 3D one (Brent's method on
+``log10 k``, each evaluation a 2D cell solve; ``eps_phi`` falls monotonically with ``k``).
+The convergence runs (more film layers, a finer in-plane mesh, twice the bulk modulus)
+enter as relative changes of the strains against the base run.
+"""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+import pandas as pd
+from scipy.optimize import brentq
+
+from kirigami.models import cell
+
+log = logging.getLogger("kirigami")
+
+STRAINS = ("eps_phi", "eps_z")
+
+
+def run_name(kind: str, H_over_L: float, d1_over_L: float) -> str:
+    """The file stem of a 3D run: ``<kind>_H<H/L>_d<delta1/L>`` (kind ``base``, ``film``, ``mesh``, ``bulk``)."""
+    return f"{kind}_H{H_over_L:.3f}_d{d1_over_L:.3f}"
+
+
+def match_k_factor(cfg: dict, H_over_L: float, d1_over_L: float, eps_phi: float, bounds, sheet_mesh=None) -> dict:
+    """The 2D ``k_factor`` in ``bounds`` whose ``eps_phi`` is the given one, and every 2D solve made for it.
+
+    ``matched`` is false (``k_factor`` null) when ``eps_phi`` lies outside the 2D range over
+    ``bounds``; ``side`` then says whether the 3D cell is stiffer (``above``: the match needs
+    ``k`` past the upper bound) or softer (``below``) than the 2D model can be.
+    """
+    sheet_mesh = sheet_mesh or cell.build_mesh(cfg, H_over_L, d1_over_L)
+    evaluations = []
+
+    def mismatch(log_k: float) -> float:
+        rec = cell.solve_cell(cell.with_interface(cfg, k_factor=10.0**log_k), H_over_L, d1_over_L, sheet_mesh=sheet_mesh)
+        if not rec["converged"]:
+            raise RuntimeError(f"2D cell ({H_over_L}, {d1_over_L}) did not converge at k factor {10**log_k:.4g}: "
+                               f"{rec['reason']}")
+        evaluations.append({"k_factor": 10.0**log_k, "eps_phi": rec["eps_phi"], "eps_z": rec["eps_z"]})
+        log.info("2D (%.3f, %.3f) k factor %.5g: eps_phi = %.5f (3D %.5f)", H_over_L, d1_over_L, 10**log_k,
+                 rec["eps_phi"], eps_phi)
+        return rec["eps_phi"] - eps_phi
+
+    lo, hi = np.log10(bounds)
+    f_lo, f_hi = mismatch(lo), mismatch(hi)
+    if f_lo * f_hi > 0:
+        side = "above" if f_hi > 0 else "below"
+        return {"matched": False, "k_factor": None, "side": side, "evaluations": evaluations}
+    log_k = brentq(mismatch, lo, hi, xtol=2e-3)
+    return {"matched": True, "k_factor": 10.0**log_k, "side": "", "evaluations": evaluations}
+
+
+def run_strains(run: dict | None) -> dict:
+    """A 3D run's strains: at the stated ``K`` when it converged, else at the stiffest ``K`` it reached
+    (``reached``), with that ``bulk_ratio_reached``; empty without the run or any converged state."""
+    if run is None:
+        return {}
+    if run.get("converged"):
+        return {"eps_phi": run["eps_phi"], "eps_z": run["eps_z"], "gamma": run["gamma"],
+                "bulk_ratio_reached": run["bulk_ratio"]}
+    if run.get("reached"):
+        return {**run["reached"], "bulk_ratio_reached": run["bulk_ratio_reached"]}
+    return {}
+
+
+def _relative(run: dict | None, base: dict, key: str):
+    """``(run - base) / base`` of one strain (each at the stiffest ``K`` it reached), or None."""
+    a, b = run_strains(run), run_strains(base)
+    if key not in a or key not in b:
+        return None
+    return (a[key] - b[key]) / b[key]
+
+
+def point_row(point, runs: dict, two_d: dict, match: dict, paper) -> dict:
+    """One line of the table: a point's 3D strains and cost, the 2D ones at ``k = 1``, the paper's, the match.
+
+    ``runs``: the point's 3D records by kind (``base`` and any of ``film``, ``mesh``, ``bulk``).
+    """
+    base = runs["base"]
+    got = run_strains(base)
+    row = {"H_over_L": point[0], "delta1_over_L": point[1], "converged": bool(base.get("converged")),
+           "bulk_ratio": base.get("bulk_ratio"), "bulk_ratio_reached": got.get("bulk_ratio_reached")}
+    for key in STRAINS:
+        row[f"{key}_3d"] = got.get(key)
+        row[f"{key}_2d_k1"] = two_d.get(key)
+    row["gamma_3d"] = got.get("gamma")
+    row["eps_phi_paper"] = paper
+    row["k_factor_match"] = match.get("k_factor")
+    row["k_match_side"] = match.get("side", "")
+    for kind in ("film", "mesh", "bulk"):
+        for key in STRAINS:
+            row[f"rel_{key}_{kind}"] = _relative(runs.get(kind), base, key)
+    last = (base.get("bulk_path") or base.get("path") or [{}])[-1]
+    row["max_abs_dilatation"] = last.get("max_abs_dilatation")
+    row["max_lock_fraction"] = last.get("max_lock_fraction")
+    row.update({"unknowns": base.get("unknowns"), "tetrahedra": base.get("tetrahedra"),
+                "solve_s": base.get("solve_s"), "peak_rss_mb": base.get("peak_rss_mb"),
+                "layers_film": base.get("n_film"), "size_factor": base.get("size_factor")})
+    return row
+
+
+def comparison_table(rows: list[dict]) -> pd.DataFrame:
+    """The check's table, sorted by ``(H/L, delta1/L)``."""
+    return pd.DataFrame(rows).sort_values(["H_over_L", "delta1_over_L"]).reset_index(drop=True)
+
+
+def paper_value(section: dict, point) -> float | None:
+    """The paper's ``eps_phi`` at ``point`` from the ``cell_3d.paper`` list, or None."""
+    for H, d, eps in section["paper"]:
+        if np.isclose(H, point[0]) and np.isclose(d, point[1]):
+            return float(eps)
+    return None

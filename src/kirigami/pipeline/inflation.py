@@ -1,0 +1,249 @@
+"""The inflation stage (rules ``inflation``, ``inflation_figure``, ``inflation_movie``): every design along its
+load path, from the deflated cylinder to its design pressure.
+
+* ``inflation`` (data, one job for every design: a few seconds): each design's shape at each recorded
+  pressure of the load-path tables, ``designs/<name>/shape_P<kPa>.vtp``
+  (:func:`kirigami.design.inflation.pressure_label`), the rows' strains and the drawn lines at those
+  pressures and at 0 (``inflation_rows.csv``, ``inflation_lines.csv``) and ``inflation.json`` (measures per
+  pressure, the pressures that could not be evaluated and why, the shape at the design pressure against the
+  design's own ``shape.vtp``).  A design the load path cannot follow gets empty shapes and its reason.
+* ``inflation_figure``: ``figures/<name>_inflation.png/.pdf`` from those files.
+* ``inflation_movie``: ``figures/<name>_inflation.gif``, ``inflation.frames`` frames evenly spaced in
+  pressure from 0 to the design pressure; frames between recorded pressures read the tables interpolated
+  in ``Pbar`` (:mod:`kirigami.inputs.pressure_tables`).  The forward models are evaluated here (a few ms a
+  frame, no FE and no optimiser); the drawing is :func:`kirigami.plots.inflation.movie_frames`.
+
+Also what ``inflation.smk`` asks at parse time: :func:`inflation_designs` (every design and its kind) and
+:func:`shape_files` (the names of a design's shapes), and :func:`check_settings` (the section against the
+load path, each error naming its key).
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import time
+from pathlib import Path
+
+import imageio.v3 as iio
+import numpy as np
+import pandas as pd
+import pyvista as pv
+
+from kirigami.design.inflation import (InflationDesign, InflationError, PathTables, frame_pressures, measures,
+                                       pressure_label, shape_distance, state_at)
+from kirigami.design.summary import table_record
+from kirigami.files import atomic_path, write_csv, write_json
+from kirigami.geometry.cut_file import read_cut_file
+from kirigami.inputs.targets import load_design_target
+from kirigami.models.strip import KPA
+from kirigami.pipeline.design import save_polydata
+from kirigami.pipeline.figure_files import save_figure
+from kirigami.plots import inflation as fig_inflation
+
+log = logging.getLogger("kirigami")
+
+#: the config sections the designs' forward models read along the inflation (rule ``inflation``; the figure
+#: and the movie read ``inflation`` besides)
+DATA_SECTIONS = ("geometry", "load", "ring", "elastomer", "removal", "balloons", "designs")
+
+
+class InflationConfigError(ValueError):
+    """An ``inflation`` section that does not fit the load path; the message names the key."""
+
+
+# --------------------------------------------------------------------------- parse time
+
+
+def inflation_designs(config: dict) -> dict[str, dict]:
+    """Every design of the study with its kind (:data:`kirigami.design.inflation.KINDS`), cells around and target:
+    ``designs`` (axisymmetric, path), ``balloons.cases`` (balloon), ``removal.squash`` (squash) and
+    ``removal.calabash`` (strips)."""
+    out = {}
+    for name, spec in config["designs"].items():
+        if isinstance(spec, dict) and spec.get("kind") in ("axisymmetric", "path"):
+            out[name] = {"kind": spec["kind"], "n_phi": int(spec["n_phi"]), "target": spec["target"]}
+    for name in config.get("balloons", {}).get("cases", {}):
+        out[name] = {"kind": "balloon", "n_phi": int(config["ring"]["n_cells"]), "target": None}
+    for name, kind in (("squash", "squash"), ("calabash", "strips")):
+        spec = config.get("removal", {}).get(name)
+        if isinstance(spec, dict) and "n_phi" in spec:
+            out[name] = {"kind": kind, "n_phi": int(spec["n_phi"]), "target": spec.get("target")}
+    return out
+
+
+def recorded_fractions(config: dict) -> list[float]:
+    """The fractions of ``Pbar`` the load-path tables record (``load.path_fractions`` and 1), ascending."""
+    return sorted({float(f) for f in config["load"].get("path_fractions", [1.0])} | {1.0})
+
+
+def shape_files(config: dict, name: str) -> list[str]:
+    """``shape_P<kPa>.vtp`` of design ``name`` at each recorded pressure, ``P = f Pbar / R``."""
+    spec = inflation_designs(config)[name]
+    R = spec["n_phi"] * config["geometry"]["L_mm"] / (2 * np.pi)
+    Pbar = config["load"]["Pbar_N_per_mm"]
+    return [f"shape_P{pressure_label(f * Pbar / R / KPA)}.vtp" for f in recorded_fractions(config)]
+
+
+def check_settings(config: dict) -> None:
+    """The ``inflation`` section against the load path: figure fractions recorded (or 0), file names distinct."""
+    section = config["inflation"]
+    allowed = [0.0, *recorded_fractions(config)]
+    bad = [f for f in section["figure_fractions"] if not np.isclose(allowed, f, rtol=0, atol=1e-9).any()]
+    if bad:
+        raise InflationConfigError(f"inflation.figure_fractions = {bad}: each must be 0 (deflated) or a recorded "
+                                   f"fraction of load.path_fractions (allowed: {allowed})")
+    for name in inflation_designs(config):
+        files = shape_files(config, name)
+        if len(set(files)) != len(files):
+            raise InflationConfigError(f"load.path_fractions: two recorded pressures of design {name} share a "
+                                       f"file name at 10 Pa resolution ({files}); space them further apart")
+
+
+# --------------------------------------------------------------------------- the rules
+
+
+def read_tables(cfg: dict, cell_path, ring_path) -> PathTables:
+    """The load-path tables, checked against the config's load path (``load.path_fractions`` x ``Pbar``)."""
+    tables = PathTables.read(cell_path, ring_path)
+    want = np.array(recorded_fractions(cfg)) * cfg["load"]["Pbar_N_per_mm"]
+    have = tables.pressures()
+    if have.shape != want.shape or not np.allclose(have, want, rtol=1e-9, atol=0):
+        raise InflationConfigError(f"the load-path table {cell_path} records Pbar = {have.tolist()} N/mm, not "
+                                   f"load.path_fractions x load.Pbar_N_per_mm = {want.tolist()} (rerun the sweeps)")
+    return tables
+
+
+def read_design(cfg: dict, name: str, design_csv) -> InflationDesign:
+    """Design ``name`` (its kind and cells around from the config, :func:`inflation_designs`) from its rows."""
+    spec = inflation_designs(cfg)[name]
+    return InflationDesign.read(name, spec["kind"], design_csv, spec["n_phi"], cfg["load"]["Pbar_N_per_mm"], cfg)
+
+
+def _lines_frame(state, rows: bool = False) -> pd.DataFrame:
+    """The state's lines (``line``, ``point``, ``x, y, z, radius``) or rows, keyed by its pressure."""
+    if rows:
+        frame = state.rows.reset_index(names="row")
+    else:
+        frame = pd.concat([pd.DataFrame({"line": key, "point": np.arange(len(a)), "x_mm": a[:, 0], "y_mm": a[:, 1],
+                                         "z_mm": a[:, 2], "radius_mm": a[:, 3]}) for key, a in state.lines.items()])
+    frame.insert(0, "load_fraction", state.fraction)
+    frame.insert(0, "P_kPa", state.P_kPa)
+    frame.insert(0, "Pbar_N_per_mm", state.Pbar)
+    return frame
+
+
+def recorded_states(design: InflationDesign, tables: PathTables, shape_paths: list) -> tuple[list, list[dict]]:
+    """The deflated state and the states at the recorded pressures, each shape written to its file of
+    ``shape_paths`` (an empty one where the tables have no data there); the states and one entry per pressure."""
+    states, entries = [state_at(design, tables, 0.0)], []
+    for Pbar, path in zip(tables.pressures(), shape_paths):
+        entry = {"Pbar_N_per_mm": float(Pbar), "P_kPa": design.P_kPa(Pbar), "load_fraction": float(Pbar / design.Pbar),
+                 "file": Path(path).name}
+        try:
+            state = state_at(design, tables, float(Pbar))
+        except InflationError as e:
+            log.warning("%s", e)
+            save_polydata(pv.PolyData(), path)
+            entries.append({**entry, "evaluated": False, "reason": str(e)})
+            continue
+        save_polydata(state.shape, path)
+        states.append(state)
+        entries.append({**entry, "evaluated": True, "measures": measures(state)})
+    return states, entries
+
+
+def design_inflation(cfg: dict, name: str, tables: PathTables, inputs: dict, outputs: dict) -> dict:
+    """One design along its load path: ``inputs`` its ``design`` (csv) and ``shape`` (vtp), ``outputs`` its
+    ``shapes``, ``rows``, ``lines`` and ``record`` files; the record (also written)."""
+    t0 = time.perf_counter()
+    record = {"name": name, **inflation_designs(cfg)[name],
+              "tables": {"cell": table_record(tables.cell_path), "ring": table_record(tables.ring_path)}}
+    try:
+        design = read_design(cfg, name, inputs["design"])
+    except InflationError as e:  # a design the load path cannot follow: said so, no shape invented
+        log.warning("%s", e)
+        for path in outputs["shapes"]:
+            save_polydata(pv.PolyData(), path)
+        for key in ("rows", "lines"):
+            write_csv(outputs[key], pd.DataFrame(columns=["Pbar_N_per_mm", "P_kPa", "load_fraction"]))
+        record.update(evaluated=False, reason=str(e), pressures=[])
+        write_json(outputs["record"], record)
+        return record
+    states, entries = recorded_states(design, tables, outputs["shapes"])
+    write_csv(outputs["rows"], pd.concat([_lines_frame(s, rows=True) for s in states], ignore_index=True))
+    write_csv(outputs["lines"], pd.concat([_lines_frame(s) for s in states], ignore_index=True))
+    last = states[-1] if np.isclose(states[-1].fraction, 1.0, rtol=0, atol=1e-9) else None
+    check = shape_distance(last.shape, pv.read(inputs["shape"])) if last is not None else None
+    record.update({
+        "evaluated": True, "R_mm": design.R, "design_Pbar_N_per_mm": design.Pbar,
+        "design_P_kPa": design.P_kPa(design.Pbar), "deflated": {"P_kPa": 0.0, "measures": measures(states[0])},
+        "pressures": entries, "design_pressure_shape_vs_shape_vtp_mm": check,
+        "method": "the rows of design.csv (H, delta1, row kind, strips, removed cells fixed); their strains from "
+                  "the load-path tables at each pressure (linear in Pbar between recorded ones), the design's "
+                  "forward model (kirigami.design.inflation)",
+        "wall_time_s": time.perf_counter() - t0})
+    write_json(outputs["record"], record)
+    log.info("inflation %s: %d of %d recorded pressures evaluated; at the design pressure the shape is %s mm from "
+             "shape.vtp", name, sum(e["evaluated"] for e in entries), len(entries), check)
+    return record
+
+
+def inflation(smk) -> None:
+    """Rule ``inflation``: every design of ``params.names`` along its load path (:func:`design_inflation`)."""
+    cfg = smk.params.cfg
+    tables = read_tables(cfg, smk.input.cell_path, smk.input.ring_path)
+    for k, name in enumerate(smk.params.names):
+        shapes = [p for p in smk.output.shapes if Path(p).parent.name == name]
+        design_inflation(cfg, name, tables, {"design": smk.input.design[k], "shape": smk.input.shape[k]},
+                         {"shapes": shapes, "rows": smk.output.rows[k], "lines": smk.output.lines[k],
+                          "record": smk.output.record[k]})
+
+
+def inflation_figure(smk) -> None:
+    """Rule ``inflation_figure``: ``<name>_inflation.png/.pdf`` from the lines and record of rule ``inflation``."""
+    record = json.loads(Path(smk.input.record).read_text())
+    tpath = record.get("target")
+    target = load_design_target(tpath, record["kind"]) if tpath and Path(tpath).is_file() else None
+    fig = fig_inflation.plot_inflation(smk.wildcards.name, pd.read_csv(smk.input.lines), record, target,
+                                       smk.params.cfg["inflation"]["figure_fractions"])
+    save_figure(fig, smk.output.png, smk.output.pdf)
+
+
+def movie_states(design: InflationDesign, tables: PathTables, frames: int) -> tuple[list, list[str]]:
+    """The shapes (None where a pressure cannot be evaluated) and captions of the movie's frames."""
+    shapes, captions = [], []
+    for Pbar in frame_pressures(design.Pbar, frames):
+        P, f = design.P_kPa(Pbar), Pbar / design.Pbar
+        try:
+            shapes.append(state_at(design, tables, float(Pbar)).shape)
+            captions.append(f"{design.name}: P = {P:.2f} kPa ({100 * f:.0f} %)" if Pbar > 0
+                            else f"{design.name}: deflated, the cut sheet rolled")
+        except InflationError as e:
+            log.warning("movie frame at %.4g kPa: %s", P, e)
+            shapes.append(None)
+            captions.append(f"{design.name}: P = {P:.2f} kPa: no converged table data")
+    return shapes, captions
+
+
+def write_movie(images: list[np.ndarray], path, fps: float) -> None:
+    """The frames as a looping GIF (imageio, Pillow's writer), atomically."""
+    with atomic_path(path) as tmp:
+        iio.imwrite(tmp, np.stack(images), extension=".gif", duration=1000.0 / float(fps), loop=0)
+
+
+def inflation_movie(smk) -> None:
+    """Rule ``inflation_movie``: ``<name>_inflation.gif`` from the deflated cylinder to the design pressure."""
+    cfg = smk.params.cfg
+    design = read_design(cfg, smk.wildcards.name, smk.input.design)
+    tables = read_tables(cfg, smk.input.cell_path, smk.input.ring_path)
+    section = cfg["inflation"]
+    t0 = time.perf_counter()
+    shapes, captions = movie_states(design, tables, section["frames"])
+    t1 = time.perf_counter()
+    images = fig_inflation.movie_frames(shapes, captions, design.R, read_cut_file(smk.input.pattern), design.L,
+                                        tuple(section["movie_size"]))
+    t2 = time.perf_counter()
+    write_movie(images, smk.output.gif, section["fps"])
+    log.info("inflation movie %s: %d frames, shapes %.2f s, render %.2f s, GIF %.2f s", design.name, len(images),
+             t1 - t0, t2 - t1, time.perf_counter() - t2)

@@ -1,0 +1,182 @@
+"""The 3D solid cell (issue 18): materials, the layered mesh, the laminate, volume and no locking."""
+
+import numpy as np
+import pytest
+import skfem
+from scipy.optimize import fsolve
+
+from kirigami.fem import assembly as fem
+from kirigami.fem import solid
+from kirigami.fem.linsolve import DirectSolver
+from kirigami.fem.newton import NewtonSettings, solve_path
+from kirigami.fem.solid_materials import BulkEnergy, GentIsochoric, NeoHooke3D
+from kirigami.geometry.mesh import SheetMesh
+from kirigami.geometry.solid_mesh import LayerSpec, extrude_sheet
+from kirigami.models.cell3d import Cell3DProblem, SolidMaterials
+
+MU, JM, E_P, NU_P = 0.0405, 20.5, 4330.0, 0.4
+
+
+def block(L, H, nx, ny, plastic=True, periodic_y=True):
+    """A rectangle sheet mesh, all plastic (or all void), periodic."""
+    m = skfem.MeshTri.init_tensor(np.linspace(0, L, nx + 1), np.linspace(0, H, ny + 1))
+    mask = np.full(m.nelements, plastic)
+    m = m.with_subdomains({"plastic": np.flatnonzero(mask), "void": np.flatnonzero(~mask)})
+    return SheetMesh(m, L, H, periodic_y)
+
+
+def ranks(sm):
+    return fem.periodic_masters(sm.mesh.p, np.arange(sm.mesh.p.shape[1]), sm.width,
+                                sm.height if sm.periodic_y else None)[0]
+
+
+@pytest.mark.parametrize("material", [NeoHooke3D(E=10.0, nu=0.4), GentIsochoric(mu=1.0, Jm=20.0)])
+def test_solid_materials_derivatives_match_finite_differences(material):
+    rng = np.random.default_rng(0)
+    F = np.eye(3)[:, :, None] + 0.2 * rng.standard_normal((3, 3, 4))
+    P, A, h = material.gradient(F), material.hessian(F), 1e-6
+    for b in range(3):
+        for f in range(3):
+            dF = np.zeros_like(F)
+            dF[b, f] = h
+            dW = (material.function(F + dF) - material.function(F - dF)) / (2 * h)
+            dP = (material.gradient(F + dF) - material.gradient(F - dF)) / (2 * h)
+            assert np.allclose(P[b, f], dW, rtol=1e-6, atol=1e-8)
+            assert np.allclose(A[:, :, b, f], dP, rtol=1e-6, atol=1e-7)
+
+
+def test_extruded_faces_match_across_the_periodic_seams():
+    """Prisms split by the periodic rank: the tet faces on x = 0 and x = L (y = 0, H) are the same triangles."""
+    sm = block(3.0, 2.0, 3, 2)
+    sm.mesh = skfem.MeshTri(sm.mesh.p, sm.mesh.t[:, np.random.default_rng(1).permutation(sm.mesh.nelements)])
+    sm.mesh = sm.mesh.with_subdomains({"plastic": np.arange(sm.mesh.nelements), "void": np.array([], int)})
+    tm = extrude_sheet(sm, LayerSpec(0.05, 0.2, 1, 2), ranks(sm)).mesh
+    faces = tm.facets[:, tm.boundary_facets()]
+    for axis, period in ((0, 3.0), (1, 2.0)):
+        lo = {frozenset(map(tuple, np.round(np.delete(tm.p[:, f], axis, 0).T, 9))) for f in
+              faces[:, np.all(np.isclose(tm.p[axis, faces], 0.0), axis=0)].T}
+        hi = {frozenset(map(tuple, np.round(np.delete(tm.p[:, f], axis, 0).T, 9))) for f in
+              faces[:, np.all(np.isclose(tm.p[axis, faces], period), axis=0)].T}
+        assert lo and lo == hi
+
+
+def laminate_closed_form(f_per_area, t_p, t_e, K):
+    """Uniaxial force per cross-section ``sum_i t_i P11_i = f``, ``sum t_i P22_i = 0``, ``P33_i = 0`` per layer."""
+    plastic, gent, bulk = NeoHooke3D(E=E_P, nu=NU_P), GentIsochoric(mu=MU, Jm=JM), BulkEnergy(K=K)
+
+    def P(material, l1, l2, l3, volumetric):
+        F = np.diag([l1, l2, l3]).astype(float)[:, :, None]
+        out = material.gradient(F)[:, :, 0]
+        if volumetric:
+            J = l1 * l2 * l3
+            out = out + bulk(np.array(J))[1] * J * np.linalg.inv(F[:, :, 0]).T
+        return np.diag(out)
+
+    def eqs(x):
+        l1, l2, l3p, l3e = x
+        Pp, Pe = P(plastic, l1, l2, l3p, False), P(gent, l1, l2, l3e, True)
+        return [(t_p * Pp[0] + t_e * Pe[0]) - f_per_area, t_p * Pp[1] + t_e * Pe[1], Pp[2] / E_P, Pe[2] / MU]
+
+    l1, l2, l3p, l3e = fsolve(eqs, [1.0, 1.0, 1.0, 1.0], xtol=1e-13)
+    return l1, l2, l1 * l2 * l3e
+
+
+def test_layered_block_under_uniaxial_force_matches_the_closed_form_laminate():
+    """No slits: each layer homogeneous, in-plane stretches shared, its own thickness stretch; the elastomer's
+    volume change is its pressure over K (the bulk-modulus tolerance)."""
+    L, H, t_p, t_f, K = 2.0, 1.0, 0.0381, 0.2119, 1000 * MU
+    sm = block(L, H, 2, 2)
+    mesh = extrude_sheet(sm, LayerSpec(t_p, t_f, 1, 2), ranks(sm))
+    f = 2.0  # N per half cell: a stretch of the plastic of order 1e-3
+    ext = lambda m, load: (-load * f * m[0], np.r_[-load * f, 0.0, 0.0], np.zeros((3, 3)))  # noqa: E731
+    prob = Cell3DProblem(mesh, SolidMaterials(NeoHooke3D(E_P, NU_P), GentIsochoric(MU, JM), BulkEnergy(K)), ext)
+    path = solve_path(prob, prob.z0, NewtonSettings(rtol=1e-11, load_steps=2))
+    assert path.converged
+    l1, l2, J_e = laminate_closed_form(f / (L * H), t_p, t_f, K)  # Pi_ext = -f lam_1: dPi/dlam_1 = L H sum t_i P11_i - f
+    m = prob.m(path.z)
+    assert m[0] == pytest.approx(l1, rel=1e-8) and m[2] == pytest.approx(l2, rel=1e-8)
+    assert abs(m[1]) < 1e-10
+    theta = prob.dilatation(path.z)
+    assert np.allclose(theta, J_e, rtol=1e-8)
+    stress = 3 * MU * max(abs(l1 - 1), abs(l2 - 1)) * 3  # the elastomer's stress scale
+    assert 0 < abs(J_e - 1) <= stress / K
+
+
+def bending_deflection(K_ratio):
+    """Linear deflection amplitude of an elastomer strip periodic in x under f_y = q sin(2 pi x / L)."""
+    L, h, t = 10.0, 0.5, 0.25
+    sm = block(L, h, 40, 4, plastic=False, periodic_y=False)
+    mesh = extrude_sheet(sm, LayerSpec(0.5 * t, 0.5 * t, 1, 1), ranks(sm)).mesh
+    basis = solid.solid_basis(mesh)
+    index, n_w = solid.periodic_masters_3d(basis.doflocs, np.arange(basis.doflocs.shape[1]), L, None)
+    idx = solid.vector_index_3d(index, basis.element_dofs, 0)
+    G = solid.gradient_operator_3d(basis, np.zeros((0, 3, 3, *basis.dx.shape)))
+    eye = np.eye(3).reshape(9, 1, 1)
+    d = basis.doflocs
+    fixed = 3 * np.unique(index[np.isclose(d[2], 0)]) + 2  # u_3 = 0 on the symmetry plane
+    pin = index[np.flatnonzero(np.isclose(d[0], 0) & np.isclose(d[1], h / 2) & np.isclose(d[2], 0))[0]]
+    perm, n = fem.compact_numbering(3 * n_w, np.r_[fixed, 3 * pin, 3 * pin + 1])
+    term = solid.MeanDilatationTerm(perm[idx], G, basis.dx, eye, solid.solid_density(GentIsochoric(MU, JM)),
+                                    BulkEnergy(K_ratio * MU))
+    K = fem.Assembler([term], n).tangent(np.zeros(n))
+    q, k = 1e-3, 2 * np.pi / L
+    load = skfem.LinearForm(lambda v, w: q * np.sin(k * w.x[0]) * v[1])
+    f_raw = load.assemble(skfem.Basis(mesh, skfem.ElementVector(skfem.ElementTetP2(), 3), intorder=4))
+    # the vector basis numbers (node, component) interleaved like ours
+    f = np.zeros(n + 1)
+    np.add.at(f, perm[3 * index[np.arange(d.shape[1])][:, None] + np.arange(3)].ravel(), f_raw)
+    u = DirectSolver("auto")(K, f[:n])
+    uy = np.append(u, 0.0)[perm[3 * index + 1]]
+    sel = np.isclose(d[1], h / 2) & np.isclose(d[0], L / 4)
+    E, I, A = 3 * MU, t * h**3 / 12, t * h
+    timoshenko = q * A / (E * I * k**4) * (1 + E / (5 / 6 * MU) * I * k**2 / A)
+    return float(np.mean(uy[sel])), timoshenko
+
+
+def test_nearly_incompressible_strip_bends_without_locking():
+    """The mean-dilatation P2 element bends like the incompressible Timoshenko beam at K = 1000 mu and 1e5 mu."""
+    v3, beam = bending_deflection(1e3)
+    v5, _ = bending_deflection(1e5)
+    assert v3 == pytest.approx(beam, rel=0.05)
+    assert v5 == pytest.approx(v3, rel=0.01)
+
+
+def test_slit_cell_gradient_and_tangent_match_finite_differences(cfg):
+    """The 3D cut cell (coarse): the potential's gradient and tangent, pressure included; the lock measure."""
+    from kirigami.models.cell3d import SolidVariant, cell_3d_problem, describe_3d, solid_cell_mesh
+
+    variant = SolidVariant(n_plastic=1, n_film=1, size_factor=12.0, bulk_ratio=100.0)
+    prob = cell_3d_problem(cfg, solid_cell_mesh(cfg, 0.5, 0.1, variant), variant)
+    rng = np.random.default_rng(2)
+    z = prob.z0 + 1e-4 * rng.standard_normal(prob.n)
+    z[prob.macro] = [1.02, 0.001, 1.05]
+    Pi, r = prob.gradient(z, 0.7)
+    K = prob.tangent(z, 0.7)
+    v, h = rng.standard_normal(prob.n), 1e-7
+    assert (prob.energy(z + h * v, 0.7) - prob.energy(z - h * v, 0.7)) / (2 * h) == pytest.approx(r @ v, rel=1e-5)
+    dr = (prob.gradient(z + h * v, 0.7)[1] - prob.gradient(z - h * v, 0.7)[1]) / (2 * h)
+    assert np.linalg.norm(dr - K @ v) <= 1e-5 * np.linalg.norm(K @ v)
+    d = describe_3d(prob, z)
+    assert d["eps_phi"] == pytest.approx(0.02) and 0 < d["max_lock_fraction"] < 1
+
+
+def test_check_rows_take_the_stiffest_bulk_modulus_reached_and_draw():
+    """A run short of its K reports the strains at the K it reached; the convergence runs enter relatively."""
+    from kirigami.checks import cell_3d as check
+    from kirigami.plots.cell_3d import plot_cell_3d_check
+
+    done = {"converged": True, "eps_phi": 0.10, "eps_z": 0.05, "gamma": 0.0, "bulk_ratio": 1000.0, "n_film": 2,
+            "bulk_path": [{"max_abs_dilatation": 0.01, "max_lock_fraction": 0.5}]}
+    short = {"converged": False, "eps_phi": None, "eps_z": None, "bulk_ratio": 1000.0, "bulk_ratio_reached": 80.0,
+             "reached": {"eps_phi": 0.12, "eps_z": 0.06, "gamma": 0.0}}
+    film = {**done, "eps_phi": 0.101}
+    rows = [check.point_row((2.0, 0.03), {"base": done, "film": film}, {"eps_phi": 0.446, "eps_z": 0.08},
+                            {"k_factor": 4.2, "side": ""}, 0.428),
+            check.point_row((0.5, 0.02), {"base": short}, {"eps_phi": 0.06, "eps_z": 0.37},
+                            {"k_factor": None, "side": "above"}, None)]
+    frame = check.comparison_table(rows)
+    first, second = frame.iloc[1], frame.iloc[0]
+    assert first.eps_phi_3d == 0.10 and first.rel_eps_phi_film == pytest.approx(0.01)
+    assert second.eps_phi_3d == 0.12 and second.bulk_ratio_reached == 80.0 and not second.converged
+    assert check.paper_value({"paper": [[2.0, 0.03, 0.428]]}, (2.0, 0.03)) == 0.428
+    assert len(plot_cell_3d_check(frame).axes) == 2

@@ -1,0 +1,92 @@
+# Every design along its inflation (issue 17): its shape at each recorded pressure of the load-path tables,
+# the figure of its shapes at several pressures, and its movie from the deflated cylinder to the design pressure.
+from kirigami.pipeline import inflation as kinflation
+
+INFLATION = kinflation.inflation_designs(config) if "inflation" in config else {}
+if INFLATION:
+    kinflation.check_settings(config)  # each error names its key (inflation.figure_fractions, ...)
+INFLATION_NAMES = list(INFLATION)
+
+
+rule inflation:
+    conda:
+        "../envs/kirigami.yaml"
+    input:
+        design=[f"{OUT}/designs/{n}/design.csv" for n in INFLATION_NAMES],
+        shape=[f"{OUT}/designs/{n}/shape.vtp" for n in INFLATION_NAMES],
+        cell_path=f"{OUT}/tables/cell_strains_path.csv",
+        ring_path=f"{OUT}/tables/ring_path.csv",
+    output:
+        shapes=[f"{OUT}/designs/{n}/{f}" for n in INFLATION_NAMES for f in kinflation.shape_files(config, n)],
+        rows=[f"{OUT}/designs/{n}/inflation_rows.csv" for n in INFLATION_NAMES],
+        lines=[f"{OUT}/designs/{n}/inflation_lines.csv" for n in INFLATION_NAMES],
+        record=[f"{OUT}/designs/{n}/inflation.json" for n in INFLATION_NAMES],
+    log:
+        f"{OUT}/logs/inflation.log",
+    benchmark:
+        f"{OUT}/benchmarks/inflation.tsv"
+    params:
+        cfg=section(*kinflation.DATA_SECTIONS, load_path=True),
+        names=INFLATION_NAMES,
+    resources:
+        mem_mb=800,
+        runtime=10,
+    script:
+        "../scripts/inflation.py"
+
+
+rule inflation_figure:
+    conda:
+        "../envs/kirigami.yaml"
+    input:
+        lines=f"{OUT}/designs/{{name}}/inflation_lines.csv",
+        record=f"{OUT}/designs/{{name}}/inflation.json",
+        code=plot_code("inflation"),
+    output:
+        png=report(f"{OUT}/figures/{{name}}_inflation.png", caption="../report/inflation.rst", category="Inflation",
+                   labels={"design": "{name}", "kind": "figure"}),
+        pdf=f"{OUT}/figures/{{name}}_inflation.pdf",
+    wildcard_constraints:
+        name="|".join(INFLATION_NAMES) or "^$",
+    log:
+        f"{OUT}/logs/figures/{{name}}_inflation.log",
+    benchmark:
+        f"{OUT}/benchmarks/figures/{{name}}_inflation.tsv"
+    params:
+        cfg=section("inflation"),
+    resources:
+        mem_mb=600,
+        runtime=5,
+    script:
+        "../scripts/inflation.py"
+
+
+rule inflation_movie:
+    conda:
+        "../envs/kirigami.yaml"
+    input:
+        design=f"{OUT}/designs/{{name}}/design.csv",
+        pattern=f"{OUT}/designs/{{name}}/cut_pattern.svg",
+        cell_path=f"{OUT}/tables/cell_strains_path.csv",
+        ring_path=f"{OUT}/tables/ring_path.csv",
+        code=plot_code("inflation", "render"),
+    output:
+        gif=report(f"{OUT}/figures/{{name}}_inflation.gif", caption="../report/inflation_movie.rst", category="Inflation",
+                   labels={"design": "{name}", "kind": "movie"}),
+    wildcard_constraints:
+        name="|".join(INFLATION_NAMES) or "^$",
+    log:
+        f"{OUT}/logs/inflation_movie/{{name}}.log",
+    benchmark:
+        f"{OUT}/benchmarks/inflation_movie/{{name}}.tsv"
+    params:
+        cfg=lambda wc: inflation_params(wc.name, "inflation"),
+    resources:
+        mem_mb=1200,
+        runtime=10,
+    script:
+        "../scripts/inflation.py"
+
+
+ALL_TARGETS += list(rules.inflation.output) if INFLATION_NAMES else []
+ALL_TARGETS += [f"{OUT}/figures/{n}_inflation.{ext}" for n in INFLATION_NAMES for ext in ("png", "gif")]
