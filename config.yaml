@@ -145,7 +145,7 @@ balloons:                   # Fig. 1e-g: 20 x 8 balloons predicted from the tabl
 render:                     # pyvista off-screen renders (rule render), one per design with a shape.vtp
   extra_designs: [squash, calabash]  # more designs/<name>/ folders to render besides designs and balloons (e.g. squash)
 
-inflation:                  # every design along its load path (rules inflation, inflation_figure, inflation_movie)
+inflation:                  # every design along its load path (rules inflation_<name>, inflation_figure, inflation_movie)
   frames: 24                # movie frames, evenly spaced in P from 0 (the deflated cylinder) to the design pressure
   figure_fractions: [0.0, 0.25, 0.5, 0.75, 1.0]  # of the design pressure: the shapes in <name>_inflation.png (0 or recorded fractions)
   movie_size: [480, 360]    # pixels of the GIF

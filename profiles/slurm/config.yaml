@@ -62,7 +62,6 @@ set-resources:
   strip_gent: {mem_mb: 1200}
   two_shape_design: {mem_mb: 1300}
   two_shape_figure: {mem_mb: 1300}
-  inflation: {mem_mb: 1400}
   inflation_figure: {mem_mb: 1400}
   inflation_movie: {mem_mb: 1600}
 # the cell sweep's jobs take 10-30 s each: submit them eight to a SLURM job

@@ -8,31 +8,38 @@ if INFLATION:
 INFLATION_NAMES = list(INFLATION)
 
 
-rule inflation:
-    conda:
-        "../envs/kirigami.yaml"
-    input:
-        design=[f"{OUT}/designs/{n}/design.csv" for n in INFLATION_NAMES],
-        shape=[f"{OUT}/designs/{n}/shape.vtp" for n in INFLATION_NAMES],
-        cell_path=f"{OUT}/tables/cell_strains_path.csv",
-        ring_path=f"{OUT}/tables/ring_path.csv",
-    output:
-        shapes=[f"{OUT}/designs/{n}/{f}" for n in INFLATION_NAMES for f in kinflation.shape_files(config, n)],
-        rows=[f"{OUT}/designs/{n}/inflation_rows.csv" for n in INFLATION_NAMES],
-        lines=[f"{OUT}/designs/{n}/inflation_lines.csv" for n in INFLATION_NAMES],
-        record=[f"{OUT}/designs/{n}/inflation.json" for n in INFLATION_NAMES],
-    log:
-        f"{OUT}/logs/inflation.log",
-    benchmark:
-        f"{OUT}/benchmarks/inflation.tsv"
-    params:
-        cfg=section(*kinflation.DATA_SECTIONS, load_path=True),
-        names=INFLATION_NAMES,
-    resources:
-        mem_mb=800,
-        runtime=10,
-    script:
-        "../scripts/inflation.py"
+# one job per design (rule inflation_<name>), so that a change to one design replans its own inflation only
+for _name in INFLATION_NAMES:
+
+    rule:
+        name:
+            f"inflation_{_name}"
+        conda:
+            "../envs/kirigami.yaml"
+        input:
+            design=[f"{OUT}/designs/{_name}/design.csv"],
+            shape=[f"{OUT}/designs/{_name}/shape.vtp"],
+            cell_path=f"{OUT}/tables/cell_strains_path.csv",
+            ring_path=f"{OUT}/tables/ring_path.csv",
+        output:
+            shapes=[f"{OUT}/designs/{_name}/{f}" for f in kinflation.shape_files(config, _name)],
+            rows=[f"{OUT}/designs/{_name}/inflation_rows.csv"],
+            lines=[f"{OUT}/designs/{_name}/inflation_lines.csv"],
+            record=[f"{OUT}/designs/{_name}/inflation.json"],
+        log:
+            f"{OUT}/logs/inflation/{_name}.log",
+        benchmark:
+            f"{OUT}/benchmarks/inflation/{_name}.tsv"
+        params:
+            cfg=inflation_params(_name),
+            names=[_name],
+        resources:
+            mem_mb=1400,
+            runtime=10,
+        script:
+            "../scripts/inflation_shapes.py"
+
+    ALL_TARGETS += list(getattr(rules, f"inflation_{_name}").output)
 
 
 rule inflation_figure:
@@ -88,5 +95,4 @@ rule inflation_movie:
         "../scripts/inflation.py"
 
 
-ALL_TARGETS += list(rules.inflation.output) if INFLATION_NAMES else []
 ALL_TARGETS += [f"{OUT}/figures/{n}_inflation.{ext}" for n in INFLATION_NAMES for ext in ("png", "gif")]

@@ -342,7 +342,7 @@ properties:
     additionalProperties: false
     required: [frames, figure_fractions, movie_size, fps]
     description: >
-      every design along its load path (rules inflation, inflation_figure, inflation_movie): its shape at each
+      every design along its load path (rules inflation_<name>, inflation_figure, inflation_movie): its shape at each
       recorded pressure of the load-path tables (shape_P<kPa>.vtp), the figure of its shapes and its movie
     properties:
       frames: {type: integer, minimum: 2, maximum: 500, description: "movie frames, evenly spaced in P from 0 (deflated) to the design pressure"}

@@ -16,9 +16,10 @@ from types import ModuleType
 from kirigami.files import log_to
 
 
-def run(stage: ModuleType, smk) -> None:
-    """Call ``stage.<rule name>(smk)`` with the rule's first log file as the log."""
-    step = getattr(stage, smk.rule)
+def run(stage: ModuleType, smk, rule: str | None = None) -> None:
+    """Call ``stage.<rule name>(smk)`` with the rule's first log file as the log (``rule``: the function's
+    name, for the rules made one per design in a loop, ``inflation_<name>``)."""
+    step = getattr(stage, rule or smk.rule)
     with log_to(smk.log[0] if smk.log else None):
         step(smk)
 

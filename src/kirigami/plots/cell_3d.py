@@ -36,7 +36,10 @@ def plot_cell_3d_check(frame: pd.DataFrame):
         k = r.k_factor_match
         text = f"k={k:.3g}" if pd.notna(k) else (f"k {'>' if r.k_match_side == 'above' else '<'} bounds"
                                                   if r.k_match_side else "k: -")
-        axes[0].annotate(text, (xi, 0), xytext=(0, -38), textcoords="offset points", ha="center", fontsize=8)
+        if not bool(r.converged):  # the ramp in K stopped short: the 3D strains are upper bounds
+            text += f"\nK = {r.bulk_ratio_reached:.0f} mu of {r.bulk_ratio:.0f}:\n3D an upper bound"
+        axes[0].annotate(text, (xi, 0), xytext=(0, -38), textcoords="offset points", ha="center", va="top",
+                         fontsize=8)
     axes[0].legend(fontsize=8)
     fig.suptitle("3D check of the sheet model: hoop and axial strain at Pbar (k: 2D k factor matching the 3D eps_phi)")
     return fig
