@@ -287,16 +287,18 @@ def sparsity_pattern(element_unknowns: list[np.ndarray], n: int):
     return pattern_indptr, indices[first[live]], np.split(pos, np.cumsum([x.size for x in rows])[:-1]), weights
 
 
-def hyperelastic_density(material) -> Callable:
-    """``f(eps)`` of a material on ``eps = F`` flattened to 4 components ``(F11, F12, F21, F22)``."""
+def hyperelastic_density(material, dim: int = 2) -> Callable:
+    """``f(eps)`` of a material on ``eps = F`` flattened row-major to ``dim^2`` components (2D: ``(F11, F12,
+    F21, F22)``; 3D: nine)."""
+    n = dim * dim
 
     def density(eps: np.ndarray, order: int = 2):
-        F = eps.reshape(2, 2, *eps.shape[1:])
+        F = eps.reshape(dim, dim, *eps.shape[1:])
         W = material.function(F)
         if order == 0:
             return W
-        P = material.gradient(F).reshape(4, *eps.shape[1:])
-        A = material.hessian(F).reshape(4, 4, *eps.shape[1:])
+        P = material.gradient(F).reshape(n, *eps.shape[1:])
+        A = material.hessian(F).reshape(n, n, *eps.shape[1:])
         return W, P, A
 
     return density

@@ -21,8 +21,8 @@ from typing import Callable
 import numpy as np
 import skfem
 
-from kirigami.fem.assembly import OffsetTerm, periodic_masters
-from kirigami.fem.solid_materials import BulkEnergy, jacobian_hessian
+from kirigami.fem.assembly import OffsetTerm, hyperelastic_density, periodic_masters
+from kirigami.fem.solid_materials import BulkEnergy, det3, jacobian_hessian
 
 
 def solid_basis(mesh: skfem.MeshTet1, elements: np.ndarray | None = None, intorder: int = 2) -> skfem.CellBasis:
@@ -72,15 +72,7 @@ def gradient_operator_3d(basis: skfem.CellBasis, E: np.ndarray) -> np.ndarray:
 
 def solid_density(material) -> Callable:
     """``f(eps)`` of a 3D material on ``eps = F`` flattened to nine components (row-major)."""
-
-    def density(eps: np.ndarray, order: int = 2):
-        F = eps.reshape(3, 3, *eps.shape[1:])
-        W = material.function(F)
-        if order == 0:
-            return W
-        return W, material.gradient(F).reshape(9, *eps.shape[1:]), material.hessian(F).reshape(9, 9, *eps.shape[1:])
-
-    return density
+    return hyperelastic_density(material, 3)
 
 
 class MeanDilatationTerm(OffsetTerm):
@@ -97,17 +89,19 @@ class MeanDilatationTerm(OffsetTerm):
         self.bulk = bulk
         self.volume = dx.sum(axis=1)
 
+    def mean(self, J: np.ndarray) -> np.ndarray:
+        """``theta_e = (1/V_e) int_e J dV`` of each element from ``J`` at the quadrature points."""
+        return np.sum(J * self.dx, axis=1) / self.volume
+
     def dilatation(self, z_ext: np.ndarray) -> np.ndarray:
         """``theta_e`` of each element."""
         F = self.strain(z_ext)
-        J, _, _ = jacobian_hessian(F.reshape(3, 3, *F.shape[1:]))
-        return np.sum(J * self.dx, axis=1) / self.volume
+        return self.mean(det3(F.reshape(3, 3, *F.shape[1:])))
 
     def energy(self, z_ext: np.ndarray) -> float:
         F = self.strain(z_ext)
         W = self.density(F, order=0)
-        J = jacobian_hessian(F.reshape(3, 3, *F.shape[1:]))[0]
-        theta = np.sum(J * self.dx, axis=1) / self.volume
+        theta = self.mean(det3(F.reshape(3, 3, *F.shape[1:])))
         U = np.where(theta > 0, self.bulk(theta)[0], np.inf)
         return float(np.sum(W * self.dx) + np.sum(self.volume * U))
 
@@ -116,7 +110,7 @@ class MeanDilatationTerm(OffsetTerm):
         with np.errstate(invalid="ignore", divide="ignore"):
             f, df, ddf = self.density(F, order=2)
             J, dJ, ddJ = jacobian_hessian(F.reshape(3, 3, *F.shape[1:]))
-        theta = np.sum(J * self.dx, axis=1) / self.volume
+        theta = self.mean(J)
         U, dU, ddU = self.bulk(theta)
         U = np.where(theta > 0, U, np.inf)
         r_iso = np.einsum("eqpc,ceq->ep", self.G, df * self.dx, optimize=True)

@@ -13,10 +13,10 @@ import json
 import math
 from pathlib import Path
 
-import numpy as np
 import pandas as pd
 
 from kirigami.checks.column import ColumnSettings, check_design
+from kirigami.design.fe_loop import fe_target_distances
 from kirigami.design.forward import polyline_distance
 from kirigami.design.optimisers import OptimiserSettings
 from kirigami.design.designs import rows_sheet
@@ -30,6 +30,7 @@ from kirigami.inputs.sections import Geometry
 from kirigami.inputs.tables import file_digest
 from kirigami.inputs.targets import TargetSettings, load_target
 from kirigami.pipeline.design import save_polydata
+from kirigami.pipeline.fe_loop import check_fe_rows
 from kirigami.pipeline.figure_files import save_figure
 from kirigami.plots.two_shape import plot_two_shape
 
@@ -101,11 +102,8 @@ def fe_state(cfg: dict, name: str, design_csv, n_phi: int, Pbar: float, target) 
                            f"{check.summary['reason']}")
     frame = check.frame
     d = polyline_distance(frame[["r_fe_mm", "z_fe_mm"]].to_numpy(), target.points)
-    e = abs(float(check.summary["z_top_fe_mm"]) - target.height)
-    allx = np.r_[d, e]
-    summary = {**check.summary, "fe_target_max_mm": float(np.max(allx)),
-               "fe_target_rms_mm": float(np.sqrt(np.mean(allx**2))), "fe_height_error_mm": e}
-    return frame.assign(fe_target_distance_mm=d), summary
+    return frame.assign(fe_target_distance_mm=d), {**check.summary, **fe_target_distances(
+        check_fe_rows(frame, check.summary), target)}
 
 
 def two_shape_check(smk) -> None:
