@@ -11,7 +11,7 @@ import yaml
 from kirigami.models import cell
 from kirigami.geometry import sheet as geometry
 from kirigami.geometry.mesh import load_mesh
-from kirigami.inputs.config import cell_params_mm
+from kirigami.inputs.sections import cell_params_mm
 from kirigami.pipeline import cells
 
 from coarse import coarse

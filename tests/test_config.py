@@ -7,7 +7,8 @@ import sys
 import pytest
 import yaml
 
-from kirigami.inputs.config import ConfigError, allowed, cell_params_mm, load, validate
+from kirigami.inputs.config import ConfigError, allowed, load, validate
+from kirigami.inputs.sections import cell_params_mm
 from kirigami.inputs.sections import Geometry, RingSettings
 
 from conftest import ROOT

@@ -19,11 +19,10 @@ import yaml
 from kirigami.inputs.feasibility import check_cells_feasible
 from kirigami.inputs.packaged import packaged_target
 from kirigami.inputs.schema import ROOT, SCHEMA_PATH, ConfigError, allowed, load_schema, validate_schema
-from kirigami.inputs.sections import Geometry
 from kirigami.inputs.targets import TargetError, load_target
 
 __all__ = ["ROOT", "SCHEMA_PATH", "ConfigError", "allowed", "load_schema", "validate_schema", "check_config",
-           "validate", "load", "design_names", "resolve_path", "point_tag", "cell_params_mm", "as_plain"]
+           "validate", "load", "design_names", "resolve_path", "point_tag", "as_plain"]
 
 
 def _check_tag(value: float, key: str, fmt: str = ".3f") -> str:
@@ -207,11 +206,6 @@ def load(path: str | Path) -> dict:
 def point_tag(H_over_L: float, d1_over_L: float) -> str:
     """The file-name tag of a grid point, e.g. ``H0.500_d0.020``."""
     return f"H{H_over_L:.3f}_d{d1_over_L:.3f}"
-
-
-def cell_params_mm(cfg: dict, H_over_L: float, d1_over_L: float) -> dict[str, float]:
-    """Physical sizes (mm) of the cell ``(H/L, delta1/L)`` (:meth:`Geometry.cell_mm` of ``cfg["geometry"]``)."""
-    return Geometry.from_config(cfg["geometry"]).cell_mm(H_over_L, d1_over_L)
 
 
 def as_plain(obj: Any) -> Any:

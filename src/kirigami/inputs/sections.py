@@ -36,6 +36,11 @@ class Geometry(Section):
                 "b": self.slit_width_mm}
 
 
+def cell_params_mm(cfg: dict, H_over_L: float, d1_over_L: float) -> dict[str, float]:
+    """Physical sizes (mm) of the cell ``(H/L, delta1/L)`` (:meth:`Geometry.cell_mm` of ``cfg["geometry"]``)."""
+    return Geometry.from_config(cfg["geometry"]).cell_mm(H_over_L, d1_over_L)
+
+
 @dataclass(frozen=True)
 class RingSettings(Section):
     """The ``ring`` section: ``n_cells`` around the ring, its rows' ``H/L`` and the stiff cell's ``delta1/L``."""

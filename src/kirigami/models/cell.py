@@ -24,7 +24,7 @@ from kirigami.fem import linsolve
 from kirigami.fem.newton import NewtonSettings, solve_path
 from kirigami.geometry.mesh import MeshSizes, mesh_sheet
 from kirigami.geometry.sheet import unit_cell
-from kirigami.inputs.config import cell_params_mm
+from kirigami.inputs.sections import cell_params_mm
 from kirigami.models.sheet import Materials, SheetProblem, affine_kinematics
 
 log = logging.getLogger("kirigami")

@@ -43,7 +43,7 @@ from kirigami.fem.newton import NewtonSettings, solve_path
 from kirigami.geometry import sheet as geometry
 from kirigami.geometry.mesh import MeshSizes, SheetMesh, mesh_sheet
 from kirigami.geometry.strips import strip_rect, strip_width
-from kirigami.inputs import config as kconfig
+from kirigami.inputs.sections import cell_params_mm
 from kirigami.models.cell import cylinder_pressure, strains
 from kirigami.models.sheet import Materials, SheetProblem, affine_kinematics
 
@@ -60,7 +60,7 @@ def case_geometry(cfg: dict, H_over_L: float, d1_over_L: float, case: str, two_w
     """
     if case not in CASES:
         raise ValueError(f"supercell case {case!r} is not one of {', '.join(CASES)}")
-    p = kconfig.cell_params_mm(cfg, H_over_L, d1_over_L)
+    p = cell_params_mm(cfg, H_over_L, d1_over_L)
     L, H, d1 = p["L"], p["H"], p["delta1"]
     n = 2 if case == "pair" else 1
     sheet = geometry.Sheet(L=L, b=p["b"], delta2=p["delta2"], H=np.array([H]), delta1=np.full((1, n), d1))

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import pandas as pd
 
-from kirigami.inputs.config import cell_params_mm
+from kirigami.inputs.sections import cell_params_mm
 from kirigami.models import cell
 from kirigami.models.strip_calibration import figure_curves
 from kirigami.pipeline.figure_files import save_figure
