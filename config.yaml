@@ -216,6 +216,8 @@ two_shape:                  # one balloon, two shapes (issue 17; rules two_shape
 reproduction:               # make reproduce: a recomputed value reproduces the committed one when |a - b| <= atol + rtol |b|
   rtol: 1.0e-6
   atol: 1.0e-9
+  design_distance_mm: 0.25  # or a design whose every distance to its target (summary.json, mm) agrees within this:
+                            # its optimiser's flat valley moves its variables, not its quality (docs/model.md section 11)
 
 export:                     # fabrication files of every design (rule export; kirigami export): DXF, 1:1 PDF, STL/PLY
   kerf_mm: 0.0              # cutter kerf: each closed cut offset inwards by half of it (0: as drawn)
@@ -226,7 +228,7 @@ export:                     # fabrication files of every design (rule export; ki
   paper: a4                 # PDF pages: a4 | letter (tiled at 1:1)
   bed_mm: null              # [width, height] of the cutter's bed to check against, or null
 
-cell_3d:                    # on-demand 3D check of the sheet model (issue 18; target check_3d, not in all): docs/model.md section 10
+cell_3d:                    # on-demand 3D check of the sheet model (issue 18; target check_3d, not in all): docs/model.md section 12
   points: [[2.0, 0.03], [0.5, 0.02], [1.0, 0.10]]   # cells [H/L, delta1/L] solved in 3D
   paper: [[2.0, 0.03, 0.428]]   # the paper's eps_phi where it gives one [H/L, delta1/L, eps_phi]
   layers_plastic: 1         # quadratic tet layers through the half plastic t_p/2 (mid-plane symmetry)
@@ -235,8 +237,10 @@ cell_3d:                    # on-demand 3D check of the sheet model (issue 18; t
   bulk_ratio: 1000.0        # the elastomer's K / mu (reached by continuation from start_bulk_ratio at full pressure)
   start_bulk_ratio: 10.0    # the soft K / mu the pressure is ramped with
   load_steps: 4             # the 3D pressure ramp's first increments (the ramp cuts back on failure)
-  convergence:              # the convergence points again with one change each: film 2 -> 4 layers
-    layers_film: 4          # (size_factor: 2.8, the in-plane mesh, not run: its cost, docs/model.md section 12)
-  convergence_points: [[1.0, 0.10]]   # (the only point reaching K at the base resolution)
-  bulk_check: null          # a point [H/L, delta1/L] solved again at 2 K, or null
+  convergence:              # the convergence points again with one change each:
+    layers_film: 4          # film 2 -> 4 layers
+    size_factor: 2.8        # in-plane mesh 4 -> 2.8 times the cell's sizes
+  convergence_points: [[1.0, 0.10]]   # (the film runs elsewhere not made for their cost, docs/model.md section 12)
+  mesh_points: [[0.5, 0.02], [1.0, 0.10]]   # the in-plane mesh runs (default convergence_points; (2.0, 0.03): section 12)
+  bulk_check: [1.0, 0.10]   # a point [H/L, delta1/L] solved again at 2 K, or null
   k_bounds: [0.01, 1000.0]  # k_factor range searched for the 2D model's match of the 3D hoop strain

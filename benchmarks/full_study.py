@@ -4,7 +4,8 @@
 --forceall``) and compares what it computed with the committed results (``results/reproduction.json``).
 ``full_study_s`` is the ``make reproduce`` wall time (the comparison included, about a second),
 ``reproduce_setup_s`` the set-up before it, ``study_job_minutes`` the sum of every job's own wall time
-(``results/benchmarks/**/*.tsv``), ``full_study_reproduced`` the report's verdict.  The report is copied
+(``results/benchmarks/**/*.tsv`` of the jobs it ran), ``study_job_cpu_minutes`` their CPU time (the figure that
+holds when other work shares the cores), ``full_study_reproduced`` the report's verdict.  The report is copied
 to this checkout's ``results/reproduction.json``: the proof that the committed results reproduce.  It
 takes as long as the study, so ``python -m benchmarks`` runs it only when named: ``study``.
 """
@@ -22,13 +23,21 @@ import pandas as pd
 from .common import ROOT, record, summary
 
 
+def job_seconds(clone: Path, since: float) -> tuple[float, float]:
+    """Wall and CPU seconds summed over the jobs the run ran: the benchmark files (``s``, ``cpu_time``) written
+    after ``since`` (the on-demand rules' committed files, such as the 3D check's, are not rerun)."""
+    files = [f for f in (clone / "results" / "benchmarks").rglob("*.tsv") if f.stat().st_mtime >= since]
+    rows = [pd.read_csv(f, sep="\t").iloc[-1] for f in files]
+    return sum(float(r["s"]) for r in rows), sum(float(r["cpu_time"]) for r in rows)
+
+
 def main(workdir: str | None = None) -> dict:
     base = Path(workdir or tempfile.mkdtemp(prefix="kirigami-fresh-"))
     clone = base / "clone"
     subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
     t0 = time.perf_counter()
     subprocess.run(["make", "setup"], cwd=clone, check=True, stdout=subprocess.DEVNULL)
-    t1 = time.perf_counter()
+    t1, start = time.perf_counter(), time.time()
     with open(base / "reproduce.log", "w") as log:
         done = subprocess.run(["make", "reproduce"], cwd=clone, stdout=log, stderr=subprocess.STDOUT)
     t2 = time.perf_counter()
@@ -37,11 +46,11 @@ def main(workdir: str | None = None) -> dict:
     verdict = json.loads(report.read_text())["verdict"] if report.is_file() else None
     if report.is_file():
         shutil.copy2(report, ROOT / "results" / "reproduction.json")
-    job_s = sum(float(pd.read_csv(f, sep="\t")["s"].iloc[-1]) for f in (clone / "results" / "benchmarks").rglob("*.tsv"))
+    job_s, job_cpu_s = job_seconds(clone, since=start)
     out = {"full_study_s": t2 - t1, "full_study_s_stats": summary([t2 - t1]), "reproduce_setup_s": t1 - t0,
            "reproduce_setup_s_stats": summary([t1 - t0]),
            "full_study_ok": done.returncode == 0, "full_study_commit": commit, "full_study_reproduced": verdict,
-           "study_job_minutes": job_s / 60,
+           "study_job_minutes": job_s / 60, "study_job_cpu_minutes": job_cpu_s / 60,
            "full_study_how": "fresh clone of HEAD, make setup, then make reproduce (snakemake -c2 --forceall and the "
                              "comparison with the committed results); the steps of benchmarks/full_study.py"}
     print(f"make reproduce from scratch: {out['full_study_s'] / 60:.1f} min (set-up before it {t1 - t0:.0f} s), "

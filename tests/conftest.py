@@ -8,6 +8,16 @@ import yaml
 from design_tables import fast_config, write_cell_table, write_ring_table
 
 ROOT = Path(__file__).resolve().parents[1]
+#: the modules that run whole workflows or a cluster (a minute or more each, most of it in subprocesses):
+#: collected first, so that under ``pytest -n 2 --dist loadscope`` (the Makefile) each starts at once on a
+#: worker of its own and the short modules fill the other worker, instead of a long one starting last
+LONG_FIRST = ("test_slurm.py", "test_figure_rules.py", "test_reproduction.py", "test_install.py", "test_interrupt.py")
+
+
+def pytest_collection_modifyitems(items):
+    """Put the :data:`LONG_FIRST` modules first (stable: every module keeps its own tests' order)."""
+    rank = {name: i for i, name in enumerate(LONG_FIRST)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(LONG_FIRST)))
 
 
 @pytest.fixture

@@ -1,18 +1,22 @@
 """The 3D solid cell (issue 18): materials, the layered mesh, the laminate, volume and no locking."""
 
 import numpy as np
+import pandas as pd
 import pytest
+import scipy.sparse as sp
 import skfem
 from scipy.optimize import fsolve
 
 from kirigami.fem import assembly as fem
 from kirigami.fem import solid
+from kirigami.fem.continuation import ContinuationSettings, continuation
 from kirigami.fem.linsolve import DirectSolver
 from kirigami.fem.newton import NewtonSettings, solve_path
 from kirigami.fem.solid_materials import BulkEnergy, GentIsochoric, NeoHooke3D
-from kirigami.geometry.mesh import SheetMesh
+from kirigami.geometry.mesh import MeshSizes, SheetMesh
 from kirigami.geometry.solid_mesh import LayerSpec, extrude_sheet
-from kirigami.models.cell3d import Cell3DProblem, SolidMaterials
+from kirigami.models import cell
+from kirigami.models.cell3d import Cell3DProblem, SolidMaterials, SolidVariant, solve_cell_3d
 
 MU, JM, E_P, NU_P = 0.0405, 20.5, 4330.0, 0.4
 
@@ -165,18 +169,93 @@ def test_check_rows_take_the_stiffest_bulk_modulus_reached_and_draw():
     from kirigami.checks import cell_3d as check
     from kirigami.plots.cell_3d import plot_cell_3d_check
 
+    ramp = [{"bulk_ratio": K, "eps_phi": 0.08 + 0.6 * K**-0.5, "eps_z": 0.05, "max_abs_dilatation": 0.01,
+             "max_lock_fraction": 0.5} for K in (100.0, 300.0, 600.0, 1000.0)]
     done = {"converged": True, "eps_phi": 0.10, "eps_z": 0.05, "gamma": 0.0, "bulk_ratio": 1000.0, "n_film": 2,
-            "bulk_path": [{"max_abs_dilatation": 0.01, "max_lock_fraction": 0.5}]}
+            "bulk_path": ramp}
     short = {"converged": False, "eps_phi": None, "eps_z": None, "bulk_ratio": 1000.0, "bulk_ratio_reached": 80.0,
              "reached": {"eps_phi": 0.12, "eps_z": 0.06, "gamma": 0.0}}
     film = {**done, "eps_phi": 0.101}
-    rows = [check.point_row((2.0, 0.03), {"base": done, "film": film}, {"eps_phi": 0.446, "eps_z": 0.08},
+    mesh = {**short, "bulk_ratio_reached": 600.0, "reached": {"eps_phi": 1.02 * ramp[2]["eps_phi"], "eps_z": 0.05}}
+    bulk = {**done, "bulk_ratio": 2000.0, "eps_phi": 0.099}
+    rows = [check.point_row((2.0, 0.03), {"base": done, "film": film, "mesh": mesh, "bulk": bulk}, {"eps_phi": 0.446, "eps_z": 0.08},
                             {"k_factor": 4.2, "side": ""}, 0.428),
             check.point_row((0.5, 0.02), {"base": short}, {"eps_phi": 0.06, "eps_z": 0.37},
                             {"k_factor": None, "side": "above"}, None)]
     frame = check.comparison_table(rows)
     first, second = frame.iloc[1], frame.iloc[0]
     assert first.eps_phi_3d == 0.10 and first.rel_eps_phi_film == pytest.approx(0.01)
+    assert first.rel_eps_phi_mesh == pytest.approx(0.02) and first.rel_eps_phi_bulk == pytest.approx(-0.01)
+    assert first.eps_phi_3d_Kinf == pytest.approx(0.08) and first.eps_z_3d_Kinf == pytest.approx(0.05)
+    assert pd.isna(second.eps_phi_3d_Kinf)  # no converged ramp: no limit
     assert second.eps_phi_3d == 0.12 and second.bulk_ratio_reached == 80.0 and not second.converged
     assert check.paper_value({"paper": [[2.0, 0.03, 0.428]]}, (2.0, 0.03)) == 0.428
     assert len(plot_cell_3d_check(frame).axes) == 2
+
+
+def thin_plastic(cfg, ratio=20.0, load_fraction=0.02):
+    """The config with the plastic ``ratio`` times thinner than the coating (its ``E t_p`` kept) and a small
+    pressure (the linear regime: strains about 1e-3, no Gent stiffening, dilatations below 1 %)."""
+    t_p, t_e = cfg["plastic"]["thickness_mm"], cfg["elastomer"]["thickness_mm"]
+    plastic = {**cfg["plastic"], "thickness_mm": t_e / ratio, "E_MPa": cfg["plastic"]["E_MPa"] * t_p * ratio / t_e}
+    load = {**cfg["load"], "Pbar_N_per_mm": load_fraction * cfg["load"]["Pbar_N_per_mm"]}
+    return {**cfg, "plastic": plastic, "load": load}
+
+
+def test_thin_plastic_cell_is_the_2d_perfect_bond_softened_by_the_film_shear(cfg):
+    """Plastic 20 times thinner than the coating, bonded: the 3D cell against the 2D cell on the same in-plane mesh.
+
+    The 2D model with a perfect bond (``k_factor = 1e4``) ties the coating to the plastic over
+    the whole panel; in 3D the film between them shears, so near the slit edges the coating
+    lags behind the plastic, which is what the 2D spring lumps.  So the bonded 3D cell is
+    softer than the 2D perfect bond (measured: +15 % on ``eps_phi``), and as soft as the 2D
+    model with a finite spring, ``k_factor`` about 15 (between 3 and 100; the study's cell on
+    its production mesh matches about 8, docs/model.md section 12).  The difference is not a
+    locking artefact: locking only stiffens (on this coarse mesh ``K`` 100 -> 1000 mu changes
+    ``eps_phi`` by -4.6 %, a third of the gap, and in the opposite direction).
+    """
+    c, (H, d), factor = thin_plastic(cfg), (1.0, 0.10), 12.0
+    variant = SolidVariant(n_plastic=1, n_film=1, size_factor=factor, bulk_ratio=1000.0)
+    three = solve_cell_3d(c, H, d, variant, solver={"load_steps": 1}, start_ratio=1000.0).record
+    assert three["converged"] and three["max_abs_dilatation"] < 0.01
+    sheet_mesh = cell.build_mesh(c, H, d, MeshSizes.from_config(c["mesh"], factor=factor))
+    two = {k: cell.solve_cell(cell.with_interface(c, k_factor=k), H, d, sheet_mesh=sheet_mesh) for k in (3.0, 100.0, 1e4)}
+    assert two[3.0]["eps_phi"] > three["eps_phi"] > two[100.0]["eps_phi"] > two[1e4]["eps_phi"]
+    assert 0.05 < three["eps_phi"] / two[1e4]["eps_phi"] - 1 < 0.3
+    assert 0.05 < three["eps_z"] / two[1e4]["eps_z"] - 1 < 0.3
+
+
+class PenaltyRamp:
+    """``Pi = sum (z^2/2 + z^4/4) + (K(t)/2)(z_0 - z_1 - 1)^2 - f.z``, ``K = 10^(6 t)``: a stiffening penalty;
+    ``+inf`` for ``t > wall`` (a ramp that cannot go on)."""
+
+    force_scale = 1.0
+
+    def __init__(self, wall=2.0):
+        self.f, self.c, self.wall = np.array([0.3, -0.2, 0.5]), np.array([1.0, -1.0, 0.0]), wall
+
+    def energy(self, z, t):
+        g = self.c @ z - 1.0
+        Pi = np.sum(z**2 / 2 + z**4 / 4) + 0.5 * 10 ** (6 * t) * g**2 - self.f @ z
+        return Pi if t <= self.wall else np.inf
+
+    def gradient(self, z, t):
+        return self.energy(z, t), z + z**3 + 10 ** (6 * t) * (self.c @ z - 1.0) * self.c - self.f
+
+    def tangent(self, z, t):
+        return sp.csr_matrix(np.diag(1 + 3 * z**2) + 10 ** (6 * t) * np.outer(self.c, self.c))
+
+
+def test_continuation_follows_a_stiffening_penalty_to_its_end_or_stops_where_it_cannot():
+    """The secant-predicted, step-controlled ramp reaches t = 1 with the equilibrium there, in fewer steps
+    than equal increments of the first step; a ramp past which no state is admissible stops just short."""
+    s = NewtonSettings(rtol=1e-9, max_iter=12)
+    out = continuation(PenaltyRamp(), np.zeros(3), s, ContinuationSettings(first_step=1 / 16))
+    assert out.converged and out.load == 1.0 and len(out.steps) < 16
+    r = PenaltyRamp().gradient(out.z, 1.0)[1]
+    assert np.linalg.norm(r) < 1e-9 and out.z[0] - out.z[1] == pytest.approx(1.0, abs=1e-5)
+    stuck = continuation(PenaltyRamp(wall=0.6), np.zeros(3), s, ContinuationSettings(first_step=1 / 16, max_failures=4))
+    assert stuck.converged is False and 0.5 < stuck.load <= 0.6 and "consecutive failures" in stuck.reason
+    assert type(stuck.load) is float  # plain types: the record is written as JSON
+    with pytest.raises(ValueError, match="first_step"):
+        ContinuationSettings(first_step=2.0)

@@ -67,8 +67,38 @@ def test_tally_counts_units():
              "tables/ring.csv": {"ok": True}}
     counts = tally(files)
     assert counts["cells"] == {"reproduced": 1, "total": 2, "failed": ["cells/b.json"]}
-    assert counts["designs"] == {"reproduced": 1, "total": 2, "failed": ["jar"]}
+    assert counts["designs"] == {"reproduced": 1, "total": 2, "failed": ["jar"], "by_distances": []}
     assert verdict(counts) == "reproduced: 1/2 cells, 1/2 designs, 1/1 tables within tolerance"
+    counts = tally(files, by_distances=frozenset({"jar", "cells/b.json"}))  # the tier is for designs only
+    assert counts["designs"] == {"reproduced": 2, "total": 2, "failed": [], "by_distances": ["jar"]}
+    assert counts["cells"]["failed"] == ["cells/b.json"]
+
+
+def write_design(folder: Path, H_mm: float, fe_max_mm: float) -> None:
+    d = folder / "designs" / "jar"
+    d.mkdir(parents=True, exist_ok=True)
+    (d / "design.csv").write_text(f"row,H_mm\n0,{H_mm}\n")
+    (d / "summary.json").write_text(json.dumps({"objective": 1e-5 * H_mm, "shape_mismatch_mm": 0.336,
+                                                "fe_target_max_mm": fe_max_mm, "fe_target_rms_mm": 0.44}))
+
+
+def test_a_design_moved_in_its_flat_valley_is_reproduced_by_its_distances_only(tmp_path):
+    """Variables moved 1e-3 relative (an optimiser's flat valley): reproduced when every distance to the target
+    agrees within design_mm, not when one distance moved more, nor with the tier off."""
+    write_design(tmp_path / "ref", 20.0, 0.855)
+    write_design(tmp_path / "near", 20.02, 0.821)
+    write_design(tmp_path / "far", 20.02, 1.155)
+    ref = reproduction.FolderReference(tmp_path / "ref")
+    tier = Tolerance(rtol=1e-6, atol=1e-9, design_mm=0.25)
+    near = reproduction.compare_results(tmp_path / "near", ref, tier)
+    assert near["ok"] and not near["files"]["designs/jar/design.csv"]["ok"]
+    assert near["counts"]["designs"]["by_distances"] == ["jar"] and near["designs"]["jar"]["distances_agree"]
+    assert near["verdict"] == "reproduced: 1/1 designs (1 by their distances within 0.25 mm) within tolerance"
+    assert reproduction.out_of_tolerance(near) == []
+    far = reproduction.compare_results(tmp_path / "far", ref, tier)
+    assert not far["ok"] and far["counts"]["designs"]["failed"] == ["jar"]
+    assert any(line.startswith("designs/jar/summary.json: fe_target_max_mm") for line in reproduction.out_of_tolerance(far))
+    assert not reproduction.compare_results(tmp_path / "near", ref, TOL)["ok"]  # the tier off (design_mm = 0)
 
 
 # --------------------------------------------------------------------------- two runs from scratch

@@ -70,11 +70,32 @@ def run_strains(run: dict | None) -> dict:
     return {}
 
 
+def bulk_extrapolation(run: dict, key: str, above: float = 250.0) -> float | None:
+    """``eps_inf`` of the least-squares fit ``eps = eps_inf + b K^-1/2`` to a converged run's bulk-ramp states
+    with ``K / mu > above``: the strain's incompressible limit (the ramps' strains fall like ``K^-1/2``,
+    docs/model.md section 12); None without a converged run or with fewer than three such states."""
+    if not run.get("converged"):
+        return None
+    states = [(st["bulk_ratio"], st[key]) for st in run.get("bulk_path") or [] if st["bulk_ratio"] > above]
+    if len(states) < 3:
+        return None
+    K, eps = np.array(states).T
+    A = np.vstack([np.ones_like(K), K**-0.5]).T
+    return float(np.linalg.lstsq(A, eps, rcond=None)[0][0])
+
+
 def _relative(run: dict | None, base: dict, key: str):
-    """``(run - base) / base`` of one strain (each at the stiffest ``K`` it reached), or None."""
+    """``(run - base) / base`` of one strain at equal ``K``, or None: a run short of its ``K`` against the
+    base's bulk-ramp state interpolated in ``ln K`` at the ``K`` the run reached (None if the base has none)."""
     a, b = run_strains(run), run_strains(base)
     if key not in a or key not in b:
         return None
+    if not run.get("converged") and a["bulk_ratio_reached"] != b["bulk_ratio_reached"]:
+        path = [st for st in base.get("bulk_path") or [] if st.get(key) is not None]
+        K = np.log([st["bulk_ratio"] for st in path])
+        if not path or not K[0] <= np.log(a["bulk_ratio_reached"]) <= K[-1]:
+            return None
+        b = {key: float(np.interp(np.log(a["bulk_ratio_reached"]), K, [st[key] for st in path]))}
     return (a[key] - b[key]) / b[key]
 
 
@@ -89,6 +110,7 @@ def point_row(point, runs: dict, two_d: dict, match: dict, paper) -> dict:
            "bulk_ratio": base.get("bulk_ratio"), "bulk_ratio_reached": got.get("bulk_ratio_reached")}
     for key in STRAINS:
         row[f"{key}_3d"] = got.get(key)
+        row[f"{key}_3d_Kinf"] = bulk_extrapolation(base, key)
         row[f"{key}_2d_k1"] = two_d.get(key)
     row["gamma_3d"] = got.get("gamma")
     row["eps_phi_paper"] = paper

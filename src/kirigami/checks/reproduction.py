@@ -4,7 +4,14 @@ A value ``a`` computed now reproduces the reference value ``b`` when
 
 .. math::  |a - b| \le a_\mathrm{tol} + r_\mathrm{tol}\,|b| ,
 
-(``numpy.isclose``; two NaN agree).  A CSV table is compared column by column (same columns, same
+(``numpy.isclose``; two NaN agree).  A design is also reproduced when its values are not but every
+distance of its summary to its target (:data:`DESIGN_DISTANCES`, mm) agrees within ``design_mm``:
+
+.. math::  |d_\mathrm{computed} - d_\mathrm{committed}| \le \mathrm{design\_mm} .
+
+The optimisers stop in flat valleys, where a change of the tables at 1e-9 moves a design's variables by
+up to 1e-3 relative while its distances to the target move by less than 0.1 mm (docs/model.md
+section 11): such a design is as good as the committed one, as far as the FE can tell.  A CSV table is compared column by column (same columns, same
 rows): for every numeric column the largest absolute and relative difference, for a text column
 the number of cells that differ.  A JSON record is flattened to its leaves (``a.b[2].c``) and compared
 leaf by leaf.  Keys that hold timings, dates, paths, hashes or versions are left out of the comparison
@@ -34,12 +41,19 @@ UNCOMPARED = re.compile(r"(^|_|\.)(time|times|timing|wall|seconds|elapsed|date|c
                         re.IGNORECASE)
 
 
+#: the keys of a design's ``summary.json`` that measure how far it lands from its target (mm)
+DESIGN_DISTANCES = ("shape_mismatch_mm", "column_check_max_mm", "column_check_rms_mm", "fe_target_max_mm",
+                    "fe_target_rms_mm", "path_check_end_error_mm", "path_check_end_error_corrected_mm")
+
+
 @dataclass(frozen=True)
 class Tolerance:
-    """``|a - b| <= atol + rtol |b|`` (the ``reproduction`` section of the config)."""
+    """``|a - b| <= atol + rtol |b|``, and a design's distances within ``design_mm`` (mm; 0: no such tier):
+    the ``reproduction`` section of the config."""
 
     rtol: float = 1e-6
     atol: float = 1e-9
+    design_mm: float = 0.0
 
     def close(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
         """Element-wise: ``a`` reproduces ``b``."""
@@ -144,20 +158,38 @@ def kind_of(relpath: str) -> tuple[str, str]:
     return kind, unit
 
 
-def tally(files: dict[str, dict]) -> dict[str, dict]:
-    """``{kind: {"reproduced": n, "total": m, "failed": [unit, ...]}}`` over the compared files: a unit (a
-    cell, a design...) is reproduced when every one of its files is."""
+def distances_agree(computed: dict, committed: dict, tol: Tolerance) -> bool:
+    """Whether a design's summaries agree in every :data:`DESIGN_DISTANCES` distance the committed one holds,
+    ``|a - b| <= tol.design_mm`` (False when that tier is off or the committed summary holds none)."""
+    keys = [k for k in DESIGN_DISTANCES if _number(committed.get(k))]
+    return tol.design_mm > 0 and bool(keys) and all(
+        _number(computed.get(k)) and abs(computed[k] - committed[k]) <= tol.design_mm for k in keys)
+
+
+def tally(files: dict[str, dict], by_distances: frozenset[str] = frozenset()) -> dict[str, dict]:
+    """``{kind: {"reproduced": n, "total": m, "failed": [unit, ...]}}`` (designs also ``"by_distances"``) over the
+    compared files: a unit (a cell, a design...) is reproduced when every one of its files is, or, for a
+    design named in ``by_distances``, when its distances to the target are (:func:`distances_agree`)."""
     units: dict[str, dict[str, bool]] = {}
     for rel, rec in files.items():
         kind, unit = kind_of(rel)
         units.setdefault(kind, {})
         units[kind][unit] = units[kind].get(unit, True) and rec["ok"]
-    return {k: {"reproduced": sum(v.values()), "total": len(v), "failed": sorted(u for u, ok in v.items() if not ok)}
-            for k, v in units.items()}
+    out = {}
+    for k, v in units.items():
+        by = sorted(u for u, ok in v.items() if not ok and k == "designs" and u in by_distances)
+        out[k] = {"reproduced": sum(v.values()) + len(by), "total": len(v),
+                  "failed": sorted(u for u, ok in v.items() if not ok and u not in by)}
+        if k == "designs":
+            out[k]["by_distances"] = by
+    return out
 
 
-def verdict(counts: dict[str, dict]) -> str:
-    """``reproduced: 63/63 cells, 9/9 rings, 7/7 designs`` (kinds in the order of :data:`KINDS`)."""
+def verdict(counts: dict[str, dict], tol: Tolerance = Tolerance()) -> str:
+    """``reproduced: 63/63 cells, 9/9 rings, 7/7 designs (2 by their distances within 0.25 mm)`` (kinds in
+    the order of :data:`KINDS`)."""
     order = list(KINDS.values()) + ["other records"]
-    parts = [f"{counts[k]['reproduced']}/{counts[k]['total']} {k}" for k in order if k in counts]
+    parts = [f"{counts[k]['reproduced']}/{counts[k]['total']} {k}"
+             + (f" ({len(counts[k]['by_distances'])} by their distances within {tol.design_mm:g} mm)"
+                if counts[k].get("by_distances") else "") for k in order if k in counts]
     return "reproduced: " + ", ".join(parts) + " within tolerance"

@@ -519,6 +519,7 @@ properties:
     properties:
       rtol: {type: number, minimum: 0, maximum: 1, description: "relative tolerance"}
       atol: {type: number, minimum: 0, maximum: 1, description: "absolute tolerance"}
+      design_distance_mm: {type: number, minimum: 0, maximum: 10, description: "a design whose values differ is reproduced when every distance of its summary to its target agrees within this (mm); 0: values only"}
   export:
     type: object
     additionalProperties: false
@@ -580,6 +581,10 @@ properties:
         type: array
         items: {$ref: "#/$defs/cell_point"}
         description: the points of the convergence runs (default every point)
+      mesh_points:
+        type: array
+        items: {$ref: "#/$defs/cell_point"}
+        description: the points of the in-plane mesh runs (default convergence_points)
       bulk_check:
         description: the point solved again with twice the bulk modulus, or null for none
         oneOf:

@@ -34,12 +34,15 @@ from kirigami.fem import solid
 from kirigami.fem.solid_materials import BulkEnergy, GentIsochoric, NeoHooke3D, det3
 from kirigami.geometry.mesh import MeshSizes
 from kirigami.geometry.solid_mesh import LayerSpec, SolidMesh, extrude_sheet
-from kirigami.fem.newton import NewtonSettings, solve_path
+from kirigami.fem.continuation import ContinuationSettings, continuation
+from kirigami.fem.newton import NewtonSettings
 from kirigami.models.cell import Solved, build_mesh, cylinder_pressure, inflate_state, strains
 from kirigami.models.sheet import SheetProblem
 
 log = logging.getLogger("kirigami")
 
+# the bulk-modulus ramp in t = ln(K/K0) / ln(K1/K0): first step 1/16, aiming at 5 Newton iterations a step
+BULK_RAMP = ContinuationSettings(first_step=1.0 / 16.0, max_step=0.25, grow=1.5, target_iterations=5, max_failures=8)
 
 
 @dataclass(frozen=True)
@@ -171,7 +174,7 @@ class BulkRamp:
 
     ``K(load) = K0 (K1 / K0)^load``: a continuation in the penalty (the inflated state at a
     soft ``K0``, then stiffer bulk moduli at that pressure up to the stated ``K1``), for
-    :func:`kirigami.fem.newton.solve_path`, whose "load" it takes.
+    :func:`kirigami.fem.continuation.continuation`, whose parameter ``t`` it takes as the "load".
     """
 
     def __init__(self, problem: Cell3DProblem, K0: float, K1: float):
@@ -223,10 +226,12 @@ def solve_cell_3d(cfg: dict, H_over_L: float, d1_over_L: float, variant: SolidVa
                   solver: dict | None = None, start_ratio: float = 10.0) -> Solved:
     """Inflate the 3D cell to ``Pbar``: the record (strains, path, cost: unknowns, time, peak memory) and state.
 
-    Two continuations with :func:`kirigami.fem.newton.solve_path`: the pressure ramped to
-    ``Pbar`` with a soft bulk modulus ``K0 = start_ratio mu`` (the record's ``path``), then
-    at ``Pbar`` the bulk modulus raised to ``K = bulk_ratio mu`` (:class:`BulkRamp`, the
-    record's ``bulk_path``); the strains are those at ``K``.  With the stated ``K`` from
+    Two continuations: the pressure ramped to ``Pbar`` with a soft bulk modulus
+    ``K0 = start_ratio mu`` (:func:`kirigami.fem.newton.solve_path`, the record's ``path``),
+    then at ``Pbar`` the bulk modulus raised to ``K = bulk_ratio mu`` in ``ln K``
+    (:class:`BulkRamp` followed by :func:`kirigami.fem.continuation.continuation` with the
+    secant predictor and ``BULK_RAMP``'s step control, the record's ``bulk_path``); the
+    strains are those at ``K``.  With the stated ``K`` from
     the start, Newton crawls: the slit's bonded elastomer is pulled into a large
     hydrostatic tension whose geometric stiffness makes the tangent nearly singular.
     ``solver``: keys of the config's ``solver`` section replaced for this solve.
@@ -248,9 +253,9 @@ def solve_cell_3d(cfg: dict, H_over_L: float, d1_over_L: float, variant: SolidVa
     if record["converged"] and variant.bulk_ratio > start.bulk_ratio:
         t1 = time.perf_counter()
         mu = cfg["elastomer"]["mu_MPa"]
-        ramp = solve_path(BulkRamp(problem, start.bulk_ratio * mu, variant.bulk_ratio * mu), z,
-                          replace(NewtonSettings.from_config(cfg["solver"]), load_steps=16, max_iter=12, max_cutbacks=10),
-                          describe=describe)
+        ramp = continuation(BulkRamp(problem, start.bulk_ratio * mu, variant.bulk_ratio * mu), z,
+                            replace(NewtonSettings.from_config(cfg["solver"]), max_iter=12), BULK_RAMP,
+                            describe=describe)
         keys = list(describe(z))
         record.update({
             "converged": ramp.converged, "reason": ramp.reason, "bulk_ramp_reached": ramp.load,

@@ -24,15 +24,15 @@ from pathlib import Path
 
 import yaml
 
-from kirigami.checks.reproduction import Tolerance, compare_record, compare_table, tally, verdict
+from kirigami.checks.reproduction import (DESIGN_DISTANCES, Tolerance, compare_record, compare_table, distances_agree,
+                                          kind_of, tally, verdict)
 from kirigami.files import write_json
 
 #: folders and files under results/ that hold no compared values
 NOT_COMPARED = ("figures/", "fields/", "logs/", "benchmarks/", "meshes/")
 NOT_COMPARED_FILES = ("provenance.json", "reproduction.json")
 #: the summary keys a design's entry in the report quotes, now and committed
-DESIGN_KEYS = ("objective", "shape_mismatch_mm", "column_check_max_mm", "column_check_rms_mm", "fe_target_max_mm",
-               "fe_target_rms_mm")
+DESIGN_KEYS = ("objective", *DESIGN_DISTANCES)
 
 
 def compared_file(rel: str) -> bool:
@@ -105,19 +105,31 @@ def compare_results(results: Path, reference, tol: Tolerance) -> dict:
         except ValueError as e:  # unreadable JSON or CSV: reported, not raised
             files[rel] = {"ok": False, "faults": [f"unreadable: {e}"]}
         if rel.startswith("designs/") and rel.endswith("/summary.json") and "leaves" in files[rel]:
-            designs[rel.split("/")[1]] = {"ok": files[rel]["ok"], **design_entry(computed, ref)}
-    counts = tally(files)
-    ok = all(f["ok"] for f in files.values())
-    return {"ok": ok, "verdict": verdict(counts), "reference": reference.describe(),
-            "tolerance": {"rtol": tol.rtol, "atol": tol.atol, "rule": "|computed - committed| <= atol + rtol |committed|"},
+            designs[rel.split("/")[1]] = {"ok": files[rel]["ok"], **design_entry(computed, ref),
+                                          "distances_agree": distances_agree(json.loads(computed), json.loads(ref), tol)}
+    by_distances = frozenset(name for name, d in designs.items() if d["distances_agree"])
+    counts = tally(files, by_distances)
+    ok = all(f["ok"] or within_design_tolerance(rel, by_distances) for rel, f in files.items())
+    return {"ok": ok, "verdict": verdict(counts, tol), "reference": reference.describe(),
+            "tolerance": {"rtol": tol.rtol, "atol": tol.atol, "rule": "|computed - committed| <= atol + rtol |committed|",
+                          "design_distance_mm": tol.design_mm,
+                          "design_rule": "or, for a design, every distance of its summary to its target within "
+                                         "design_distance_mm"},
             "counts": counts, "designs": designs, "files": files}
+
+
+def within_design_tolerance(rel: str, by_distances: frozenset[str]) -> bool:
+    """Whether ``rel`` is a file of a design reproduced by its distances to the target."""
+    kind, unit = kind_of(rel)
+    return kind == "designs" and unit in by_distances
 
 
 def out_of_tolerance(report: dict) -> list[str]:
     """``file: column`` (or ``file: key``) of every value out of tolerance, for the terminal."""
     lines = []
+    by_distances = frozenset(report["counts"].get("designs", {}).get("by_distances", []))
     for rel, rec in report["files"].items():
-        if rec["ok"]:
+        if rec["ok"] or within_design_tolerance(rel, by_distances):
             continue
         for c, v in rec.get("columns", {}).items():
             if not v["ok"]:
@@ -131,7 +143,8 @@ def out_of_tolerance(report: dict) -> list[str]:
 def tolerance_from_config(path: Path | None) -> Tolerance:
     """The ``reproduction`` section of the config at ``path`` (defaults when absent)."""
     section = (yaml.safe_load(Path(path).read_text()) or {}).get("reproduction", {}) if path else {}
-    return Tolerance(**{k: float(v) for k, v in section.items() if k in ("rtol", "atol")})
+    names = {"rtol": "rtol", "atol": "atol", "design_distance_mm": "design_mm"}
+    return Tolerance(**{names[k]: float(v) for k, v in section.items() if k in names})
 
 
 def main(argv: list[str] | None = None) -> int:

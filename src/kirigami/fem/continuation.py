@@ -1,0 +1,104 @@
+"""Continuation in a parameter ``t`` from 0 to 1 with a secant predictor and adaptive steps.
+
+For a stiffening ramp (the 3D cell's bulk modulus, :class:`kirigami.models.cell3d.BulkRamp`),
+where :func:`kirigami.fem.newton.solve_path`'s step control (double after an easy step, any
+later cut-back counted against one budget for the whole ramp) saw-tooths: a step doubled
+after one easy step fails, is halved, succeeds, is doubled and fails again, until the budget
+is spent far short of ``t = 1``.  Here each step ``t_n -> t_n + dt``
+
+* starts from the secant predictor ``z_n + (z_n - z_{n-1}) dt / (t_n - t_{n-1})`` (the
+  linear extrapolation of the last two converged states; ``z_n`` when it is not admissible
+  or on the first step);
+* is solved by :func:`kirigami.fem.newton.newton` (Armijo line search, exact tangent) to the
+  looser ``path_rtol`` short of ``t = 1`` and to ``rtol`` at ``t = 1``;
+* sets the next increment from the iterations ``n_it`` it took, ``dt <- dt min(grow,
+  max(1/2, sqrt(target / n_it)))`` (Deuflhard's rule of thumb for Newton-type continuation:
+  the predictor error is ``O(dt^2)``), with no growth on the step after a failure;
+* on a failure halves ``dt`` and retries from the same state.  Only ``max_failures``
+  *consecutive* failures, or ``dt < min_step``, end the ramp (``converged = False`` at
+  the last ``t`` reached).
+"""
+
+from __future__ import annotations
+
+import logging
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from kirigami.fem import linsolve
+from kirigami.fem.newton import NewtonSettings, PathResult, newton
+
+log = logging.getLogger("kirigami")
+
+
+@dataclass(frozen=True)
+class ContinuationSettings:
+    """Step control of :func:`continuation`: first and smallest increment of ``t``, the largest
+    growth factor, the Newton iterations a step aims at, consecutive failures allowed."""
+
+    first_step: float = 1.0 / 16.0
+    min_step: float = 1e-4
+    max_step: float = 0.25
+    grow: float = 1.5
+    target_iterations: int = 5
+    max_failures: int = 8
+
+    def __post_init__(self) -> None:
+        if not 0 < self.min_step <= self.first_step <= self.max_step <= 1:
+            raise ValueError(f"continuation steps: 0 < min_step {self.min_step} <= first_step {self.first_step} "
+                             f"<= max_step {self.max_step} <= 1 is required")
+        if self.grow < 1 or self.target_iterations < 1 or self.max_failures < 1:
+            raise ValueError("continuation: grow >= 1, target_iterations >= 1 and max_failures >= 1 are required")
+
+
+def predictor(problem, history: list, target: float) -> np.ndarray:
+    """The secant extrapolation of the last two converged ``(t, z)`` to ``target``; the last state
+    when there is one only or the extrapolation is not admissible (infinite energy)."""
+    (t1, z1) = history[-1]
+    if len(history) < 2:
+        return z1
+    t0, z0 = history[-2]
+    guess = z1 + (z1 - z0) * (target - t1) / (t1 - t0)
+    return guess if np.isfinite(problem.energy(guess, target)) else z1
+
+
+def continuation(problem, z0: np.ndarray, s: NewtonSettings, c: ContinuationSettings = ContinuationSettings(),
+                 describe=None) -> PathResult:
+    """Follow ``problem``'s equilibrium from ``z0`` (converged at ``t = 0``) to ``t = 1`` (module docstring).
+
+    Returns a :class:`kirigami.fem.newton.PathResult`: ``load`` the last ``t`` reached,
+    ``steps`` the converged states (``load``, ``iterations``, ``residual`` and ``describe(z)``),
+    ``cutbacks`` the failed steps in all.
+    """
+    out = PathResult(z=z0.copy(), converged=False, load=0.0)
+    solver = linsolve.DirectSolver(s.linear_solver)
+    history, dt, failures = [(0.0, z0.copy())], c.first_step, 0
+    while history[-1][0] < 1.0 - 1e-12:
+        t, z = history[-1]
+        target = min(1.0, t + dt)
+        step_settings = s if target >= 1.0 else replace(s, rtol=max(s.rtol, s.path_rtol))
+        ok, z_new, its, res, reason = newton(problem, predictor(problem, history, target), target, step_settings,
+                                             out.timing, solver)
+        out.iterations += its
+        if not ok:
+            out.cutbacks += 1
+            failures += 1
+            dt *= 0.5
+            log.info("continuation t %.4f failed (%s); increment %.3g", target, reason, dt)
+            if dt < c.min_step or failures > c.max_failures:
+                out.reason = f"{reason} at t {target:.4f} after {failures} consecutive failures"
+                break
+            continue
+        history = [history[-1], (target, z_new)]
+        step = {"load": target, "iterations": its, "residual": res, **(describe(z_new) if describe else {})}
+        out.steps.append(step)
+        log.info("continuation t %.4f converged in %d iterations, |r| = %.2e %s", target, its, res,
+                 " ".join(f"{k}={v:.5g}" for k, v in step.items() if k not in ("load", "iterations", "residual")))
+        factor = max(0.5, np.sqrt(c.target_iterations / max(its, 1)))
+        dt = min(c.max_step, dt * min(c.grow if failures == 0 else 1.0, factor))
+        failures = 0
+    out.z, out.load = history[-1][1], float(history[-1][0])
+    out.converged = bool(out.load >= 1.0 - 1e-12)
+    out.timing["linear"] = dict(solver.timing)
+    return out
