@@ -42,7 +42,7 @@ reproduce: $(STAMP)
 	$(PY) -m kirigami.pipeline.reproduction --reference HEAD --out results/reproduction.json
 
 test: $(STAMP) $(STATE)
-	$(VENV)/bin/pytest -q -n 2 --dist loadscope
+	$(VENV)/bin/pytest -q -n 2
 	$(VENV)/bin/snakemake -n -q
 	rm -rf $(SMOKE)
 	$(VENV)/bin/snakemake -c2 --configfile tests/smoke.yaml --forceall -q

@@ -9,8 +9,9 @@ from design_tables import fast_config, write_cell_table, write_ring_table
 
 ROOT = Path(__file__).resolve().parents[1]
 #: the modules that run whole workflows or a cluster (a minute or more each, most of it in subprocesses):
-#: collected first, so that under ``pytest -n 2 --dist loadscope`` (the Makefile) each starts at once on a
-#: worker of its own and the short modules fill the other worker, instead of a long one starting last
+#: collected first, so that under ``pytest -n 2`` (the Makefile) they start at once and the short tests fill
+#: the gaps after, instead of the Slurm test (about 150 s) starting last and running alone.  (``--dist
+#: loadscope``, which keeps a module on one worker, was tried: 335 s against 291 s for the suite)
 LONG_FIRST = ("test_slurm.py", "test_figure_rules.py", "test_reproduction.py", "test_install.py", "test_interrupt.py")
 
 

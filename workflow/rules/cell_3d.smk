@@ -31,7 +31,7 @@ rule cell_3d_point:
     benchmark:
         f"{OUT}/benchmarks/cell_3d/{{kind}}_H{{H}}_d{{d}}.tsv"
     params:
-        cfg=section("geometry", "plastic", "elastomer", "load", "mesh", "solver", "cell_3d"),
+        cfg=cell_3d_run_params(),
     threads: 1
     resources:
         mem_mb=6000,
@@ -51,7 +51,7 @@ rule cell_3d_field:
     benchmark:
         f"{OUT}/benchmarks/cell_3d/base_{C3_FIELD}.tsv"
     params:
-        cfg=section("geometry", "plastic", "elastomer", "load", "mesh", "solver", "cell_3d"),
+        cfg=cell_3d_run_params(),
         point=C3["points"][0] if C3["points"] else None,
     priority: 10
     threads: 1

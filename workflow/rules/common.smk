@@ -35,6 +35,19 @@ def section(*keys, load_path=False):
     return out
 
 
+#: the ``cell_3d`` keys that say which 3D runs to make and how to compare them: no run reads them
+C3_LISTS = ("points", "paper", "convergence_points", "mesh_points", "bulk_check", "k_bounds")
+
+
+def cell_3d_run_params():
+    """The sections one 3D run reads, without the ``cell_3d`` lists of points (:data:`C3_LISTS`): each run is
+    named by its kind and point, so adding a point or a convergence run replans that run and the check,
+    not the hour of runs already made."""
+    out = section("geometry", "plastic", "elastomer", "load", "mesh", "solver", "cell_3d")
+    out["cell_3d"] = {k: v for k, v in out.get("cell_3d", {}).items() if k not in C3_LISTS}
+    return out
+
+
 DESIGNS = [k for k in config["designs"] if k not in ("optimisers", "resolution")]
 REMOVAL_DESIGNS = ("squash", "calabash")
 
