@@ -8,17 +8,6 @@ import yaml
 from design_tables import fast_config, write_cell_table, write_ring_table
 
 ROOT = Path(__file__).resolve().parents[1]
-#: the modules that run whole workflows or a cluster (a minute or more each, most of it in subprocesses):
-#: collected first, so that under ``pytest -n 2`` (the Makefile) they start at once and the short tests fill
-#: the gaps after, instead of the Slurm test (about 150 s) starting last and running alone.  (``--dist
-#: loadscope``, which keeps a module on one worker, was tried: 335 s against 291 s for the suite)
-LONG_FIRST = ("test_slurm.py", "test_figure_rules.py", "test_reproduction.py", "test_install.py", "test_interrupt.py")
-
-
-def pytest_collection_modifyitems(items):
-    """Put the :data:`LONG_FIRST` modules first (stable: every module keeps its own tests' order)."""
-    rank = {name: i for i, name in enumerate(LONG_FIRST)}
-    items.sort(key=lambda item: rank.get(item.path.name, len(LONG_FIRST)))
 
 
 @pytest.fixture
