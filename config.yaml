@@ -181,7 +181,7 @@ column:                     # FE check of the axisymmetric designs (DESIGN.md se
   mesh_factor: 2.0          # the column's mesh sizes = this x the cell's (mesh.size_*_mm); 2: rows within 0.2 mm of 1 (docs/model.md section 8)
   top: flat                 # flat: a cap on the top edge, one axial displacement, free to move; free: no condition
   reference_cells: true     # also solve each row as a periodic cell on the column's mesh (superposition without table interpolation)
-  load_steps: 8             # the column follows the load path: its first increments (solver.load_steps is the cells')
+  load_steps: 2             # the column's first increments (8 reach the same states in 36 % more Newton iterations: docs/model.md section 8)
   mesh_factors: {}          # per design, a mesh_factor replacing the one above (e.g. calabash: 1.5)
 
 fe_loop:                    # FE-true designs (rule fe_loop): correct each checked design's rows by its column FE, redesign

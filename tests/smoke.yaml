@@ -77,7 +77,7 @@ column:
   mesh_factor: 1.0
   top: flat
   reference_cells: false
-  load_steps: 8
+  load_steps: 2
   mesh_factors: {}
 
 path_check:                 # short ring columns on the smoke mesh (about 40 s in all); every key of config.yaml's named (they merge)
