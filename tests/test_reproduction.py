@@ -20,7 +20,8 @@ from pathlib import Path
 import pytest
 
 from conftest import ROOT, copy_workflow
-from kirigami.checks.reproduction import Tolerance, compare_record, compare_table, compared, tally, verdict
+from kirigami.checks.reproduction import (Tolerance, compare_record, compare_table, compared, design_distances,
+                                          distances_agree, table_distances_agree, tally, verdict)
 from kirigami.pipeline import reproduction
 
 TOL = Tolerance(rtol=1e-6, atol=1e-9)
@@ -99,6 +100,39 @@ def test_a_design_moved_in_its_flat_valley_is_reproduced_by_its_distances_only(t
     assert not far["ok"] and far["counts"]["designs"]["failed"] == ["jar"]
     assert any(line.startswith("designs/jar/summary.json: fe_target_max_mm") for line in reproduction.out_of_tolerance(far))
     assert not reproduction.compare_results(tmp_path / "near", ref, TOL)["ok"]  # the tier off (design_mm = 0)
+
+
+def test_a_two_pressure_design_counts_its_states_distances():
+    """A design at two pressures (the two-shape balloon) holds its distances per state and per state's column
+    check: they are what its distances tier compares, and one moved too far fails it."""
+    def summary(fe_b: float) -> dict:
+        return {"objective": 0.675, "states": {
+            "A": {"shape_mismatch_mm": 0.028, "column_check": {"fe_target_max_mm": 1.08, "column_check_rms_mm": 0.78}},
+            "B": {"shape_mismatch_mm": 0.057, "column_check": {"fe_target_max_mm": fe_b}}}}
+
+    assert set(design_distances(summary(0.95))) == {
+        "states.A.shape_mismatch_mm", "states.A.column_check.fe_target_max_mm",
+        "states.A.column_check.column_check_rms_mm", "states.B.shape_mismatch_mm",
+        "states.B.column_check.fe_target_max_mm"}
+    tier = Tolerance(design_mm=0.25)
+    assert distances_agree(summary(1.10), summary(0.95), tier)
+    assert not distances_agree(summary(1.30), summary(0.95), tier)
+    assert not distances_agree(summary(0.95), summary(0.95), Tolerance())  # the tier off
+
+
+def test_a_table_of_designs_is_reproduced_by_its_rows_distances():
+    """jar_resolution.csv's rows are designs: their distances (mm, and over R) within design_mm, their keys
+    exactly, the optimisers' evaluation counts not compared."""
+    head = "n_z,n_phi,R_mm,optimiser,objective_mm,max_distance_over_R,evaluations\n"
+    ref = (head + "4,15,28.6,lbfgsb,3.6,0.10,3108\n5,20,38.2,lbfgsb,4.1,0.20,3992\n").encode()
+    moved = (head + "4,15,28.6,lbfgsb,3.7,0.105,4108\n5,20,38.2,lbfgsb,4.0,0.201,2992\n").encode()
+    tier = Tolerance(rtol=1e-6, atol=1e-9, design_mm=0.25)
+    assert not compare_table(moved, ref, tier)["ok"] and table_distances_agree(moved, ref, tier)
+    far = moved.replace(b"0.105", b"0.12")  # 0.02 x 28.6 mm = 0.57 mm
+    assert not table_distances_agree(far, ref, tier)
+    rekeyed = moved.replace(b"5,20,38.2", b"6,20,38.2")
+    assert not table_distances_agree(rekeyed, ref, tier)
+    assert not table_distances_agree(moved, ref, Tolerance())
 
 
 # --------------------------------------------------------------------------- two runs from scratch

@@ -10,7 +10,7 @@ retries: 1                     # resubmit a failed job once (a node failure, a t
 rerun-incomplete: true
 keep-going: true               # one failed sweep point does not stop the others
 printshellcmds: true
-max-jobs-per-timespan: 10/1s   # be kind to the scheduler
+# max-jobs-per-timespan: profiles/default (the workflow profile, whose keys win) sets 1000/100s, 10 a second
 default-resources:
   mem_mb: 1000
   runtime: 15
@@ -33,7 +33,7 @@ set-resources:
   design_summary: {mem_mb: 1200}
   superposition_figure: {mem_mb: 1300}
   path_check_figure: {mem_mb: 1300}
-  design: {mem_mb: 1300}
+  design: {mem_mb: 1400}
   design_figure: {mem_mb: 1300}
   jar_resolution: {mem_mb: 1300}
   jar_resolution_figure: {mem_mb: 1300}
@@ -61,7 +61,7 @@ set-resources:
   strip_calibration: {mem_mb: 1100}
   strip_gent: {mem_mb: 1200}
   two_shape_design: {mem_mb: 1300}
-  two_shape_figure: {mem_mb: 1300}
+  two_shape_figure: {mem_mb: 1400}
   inflation_figure: {mem_mb: 1400}
   inflation_movie: {mem_mb: 1600}
 # the cell sweep's jobs take 10-30 s each: submit them eight to a SLURM job

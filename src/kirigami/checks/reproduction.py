@@ -11,7 +11,12 @@ distance of its summary to its target (:data:`DESIGN_DISTANCES`, mm) agrees with
 
 The optimisers stop in flat valleys, where a change of the tables at 1e-9 moves a design's variables by
 up to 1e-3 relative while its distances to the target move by less than 0.1 mm (docs/model.md
-section 11): such a design is as good as the committed one, as far as the FE can tell.  A CSV table is compared column by column (same columns, same
+section 11): such a design is as good as the committed one, as far as the FE can tell.  The distances are
+the summary's own and, for a design at two pressures, each state's and its column check's
+(:func:`design_distances`).  A table of designs (:data:`DESIGN_TABLES`, one design per row) is reproduced
+alike when its key columns reproduce and its distances agree within ``design_mm``
+(:func:`table_distances_agree`).  On another machine the FE's round-off differs (1e-16 absolute, up to
+1e-8 relative), and that is what moves the designs there.  A CSV table is compared column by column (same columns, same
 rows): for every numeric column the largest absolute and relative difference, for a text column
 the number of cells that differ.  A JSON record is flattened to its leaves (``a.b[2].c``) and compared
 leaf by leaf.  Keys that hold timings, dates, paths, hashes or versions are left out of the comparison
@@ -158,18 +163,59 @@ def kind_of(relpath: str) -> tuple[str, str]:
     return kind, unit
 
 
+#: tables whose rows are designs (one optimisation each), reproduced by their distances like a design
+DESIGN_TABLES = ("tables/jar_resolution.csv",)
+
+
+def design_distances(summary: dict) -> dict[str, float]:
+    """The :data:`DESIGN_DISTANCES` of a design's summary (mm): its own, and for a design at several pressures
+    (``states``, the two-shape balloon) each state's and its column check's, as ``states.A.column_check.<key>``."""
+    out = {k: summary[k] for k in DESIGN_DISTANCES if _number(summary.get(k))}
+    for name, state in (summary.get("states") or {}).items():
+        for where, part in ((f"states.{name}", state), (f"states.{name}.column_check", state.get("column_check") or {})):
+            out.update({f"{where}.{k}": part[k] for k in DESIGN_DISTANCES if _number(part.get(k))})
+    return out
+
+
 def distances_agree(computed: dict, committed: dict, tol: Tolerance) -> bool:
-    """Whether a design's summaries agree in every :data:`DESIGN_DISTANCES` distance the committed one holds,
+    """Whether a design's summaries agree in every distance (:func:`design_distances`) the committed one holds,
     ``|a - b| <= tol.design_mm`` (False when that tier is off or the committed summary holds none)."""
-    keys = [k for k in DESIGN_DISTANCES if _number(committed.get(k))]
-    return tol.design_mm > 0 and bool(keys) and all(
-        _number(computed.get(k)) and abs(computed[k] - committed[k]) <= tol.design_mm for k in keys)
+    a, b = design_distances(computed), design_distances(committed)
+    return tol.design_mm > 0 and bool(b) and all(_number(a.get(k)) and abs(a[k] - b[k]) <= tol.design_mm for k in b)
+
+
+def table_distances_agree(computed: bytes, reference: bytes, tol: Tolerance) -> bool:
+    """Whether a table of designs (:data:`DESIGN_TABLES`) agrees as its designs do: the same columns and rows,
+    every ``*_mm`` column within ``tol.design_mm``, every ``*_over_R`` column within ``tol.design_mm / R_mm``,
+    the optimisers' evaluation counts left out (a cost, like Newton's), and every other column as
+    :func:`compare_table` compares it (the rows' keys: ``n_z``, ``n_phi``, ``R_mm``...)."""
+    a, b = pd.read_csv(io.BytesIO(computed)), pd.read_csv(io.BytesIO(reference))
+    if tol.design_mm <= 0 or list(a.columns) != list(b.columns) or len(a) != len(b) or "R_mm" not in b:
+        return False
+    for c in (c for c in b.columns if compared(str(c)) and c != "evaluations"):
+        x, y = a[c], b[c]
+        if x.dtype.kind not in "fiub" or y.dtype.kind not in "fiub":
+            ok = all(_text(u) == _text(v) for u, v in zip(x, y))
+        elif str(c).endswith("_mm") and c != "R_mm":
+            ok = bool(np.all(np.abs(x.to_numpy(float) - y.to_numpy(float)) <= tol.design_mm))
+        elif str(c).endswith("_over_R"):
+            ok = bool(np.all(np.abs(x.to_numpy(float) - y.to_numpy(float)) <= tol.design_mm / b["R_mm"].to_numpy(float)))
+        else:
+            ok = bool(tol.close(x.to_numpy(float), y.to_numpy(float)).all())
+        if not ok:
+            return False
+    return True
+
+
+#: the kinds whose units may be reproduced by their distances: designs, and the tables of designs
+BY_DISTANCES = ("designs", "tables")
 
 
 def tally(files: dict[str, dict], by_distances: frozenset[str] = frozenset()) -> dict[str, dict]:
-    """``{kind: {"reproduced": n, "total": m, "failed": [unit, ...]}}`` (designs also ``"by_distances"``) over the
-    compared files: a unit (a cell, a design...) is reproduced when every one of its files is, or, for a
-    design named in ``by_distances``, when its distances to the target are (:func:`distances_agree`)."""
+    """``{kind: {"reproduced": n, "total": m, "failed": [unit, ...]}}`` (designs and tables also
+    ``"by_distances"``) over the compared files: a unit (a cell, a design...) is reproduced when every one of
+    its files is, or, for a design or a table of designs named in ``by_distances``, when its distances to the
+    target are (:func:`distances_agree`, :func:`table_distances_agree`)."""
     units: dict[str, dict[str, bool]] = {}
     for rel, rec in files.items():
         kind, unit = kind_of(rel)
@@ -177,10 +223,10 @@ def tally(files: dict[str, dict], by_distances: frozenset[str] = frozenset()) ->
         units[kind][unit] = units[kind].get(unit, True) and rec["ok"]
     out = {}
     for k, v in units.items():
-        by = sorted(u for u, ok in v.items() if not ok and k == "designs" and u in by_distances)
+        by = sorted(u for u, ok in v.items() if not ok and k in BY_DISTANCES and u in by_distances)
         out[k] = {"reproduced": sum(v.values()) + len(by), "total": len(v),
                   "failed": sorted(u for u, ok in v.items() if not ok and u not in by)}
-        if k == "designs":
+        if k in BY_DISTANCES:
             out[k]["by_distances"] = by
     return out
 

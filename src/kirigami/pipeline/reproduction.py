@@ -24,8 +24,9 @@ from pathlib import Path
 
 import yaml
 
-from kirigami.checks.reproduction import (DESIGN_DISTANCES, Tolerance, compare_record, compare_table, distances_agree,
-                                          kind_of, tally, verdict)
+from kirigami.checks.reproduction import (BY_DISTANCES, DESIGN_DISTANCES, DESIGN_TABLES, Tolerance, compare_record,
+                                          compare_table, distances_agree, kind_of, table_distances_agree, tally,
+                                          verdict)
 from kirigami.files import write_json
 
 #: folders and files under results/ that hold no compared values
@@ -107,27 +108,31 @@ def compare_results(results: Path, reference, tol: Tolerance) -> dict:
         if rel.startswith("designs/") and rel.endswith("/summary.json") and "leaves" in files[rel]:
             designs[rel.split("/")[1]] = {"ok": files[rel]["ok"], **design_entry(computed, ref),
                                           "distances_agree": distances_agree(json.loads(computed), json.loads(ref), tol)}
-    by_distances = frozenset(name for name, d in designs.items() if d["distances_agree"])
+        if rel in DESIGN_TABLES and not files[rel]["ok"] and "columns" in files[rel]:
+            files[rel]["distances_agree"] = table_distances_agree(computed, ref, tol)
+    by_distances = frozenset([name for name, d in designs.items() if d["distances_agree"]]
+                             + [rel for rel, f in files.items() if f.get("distances_agree")])
     counts = tally(files, by_distances)
     ok = all(f["ok"] or within_design_tolerance(rel, by_distances) for rel, f in files.items())
     return {"ok": ok, "verdict": verdict(counts, tol), "reference": reference.describe(),
             "tolerance": {"rtol": tol.rtol, "atol": tol.atol, "rule": "|computed - committed| <= atol + rtol |committed|",
                           "design_distance_mm": tol.design_mm,
-                          "design_rule": "or, for a design, every distance of its summary to its target within "
+                          "design_rule": "or, for a design (or a table of designs), every distance of its summary "
+                                         "(its rows) to its target within "
                                          "design_distance_mm"},
             "counts": counts, "designs": designs, "files": files}
 
 
 def within_design_tolerance(rel: str, by_distances: frozenset[str]) -> bool:
-    """Whether ``rel`` is a file of a design reproduced by its distances to the target."""
+    """Whether ``rel`` is a file of a design, or a table of designs, reproduced by its distances to the target."""
     kind, unit = kind_of(rel)
-    return kind == "designs" and unit in by_distances
+    return kind in BY_DISTANCES and unit in by_distances
 
 
 def out_of_tolerance(report: dict) -> list[str]:
     """``file: column`` (or ``file: key``) of every value out of tolerance, for the terminal."""
     lines = []
-    by_distances = frozenset(report["counts"].get("designs", {}).get("by_distances", []))
+    by_distances = frozenset(u for k in BY_DISTANCES for u in report["counts"].get(k, {}).get("by_distances", []))
     for rel, rec in report["files"].items():
         if rec["ok"] or within_design_tolerance(rel, by_distances):
             continue
