@@ -10,7 +10,7 @@ retries: 1                     # resubmit a failed job once (a node failure, a t
 rerun-incomplete: true
 keep-going: true               # one failed sweep point does not stop the others
 printshellcmds: true
-# max-jobs-per-timespan: profiles/default (the workflow profile, whose keys win) sets 1000/100s, 10 a second
+max-jobs-per-timespan: 10/1s   # be kind to the scheduler
 default-resources:
   mem_mb: 1000
   runtime: 15
