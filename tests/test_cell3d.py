@@ -167,16 +167,17 @@ def test_slit_cell_gradient_and_tangent_match_finite_differences(cfg):
 def test_check_rows_take_the_stiffest_bulk_modulus_reached_and_draw():
     """A run short of its K reports the strains at the K it reached; the convergence runs enter relatively."""
     from kirigami.checks import cell_3d as check
-    from kirigami.plots.cell_3d import plot_cell_3d_check
+    from kirigami.plots.cell_3d import convergence_note, plot_cell_3d_check
 
     ramp = [{"bulk_ratio": K, "eps_phi": 0.08 + 0.6 * K**-0.5, "eps_z": 0.05, "max_abs_dilatation": 0.01,
              "max_lock_fraction": 0.5} for K in (100.0, 300.0, 600.0, 1000.0)]
     done = {"converged": True, "eps_phi": 0.10, "eps_z": 0.05, "gamma": 0.0, "bulk_ratio": 1000.0, "n_film": 2,
-            "bulk_path": ramp}
+            "bulk_path": ramp, "stable": True, "shifted_iterations": 3}
     short = {"converged": False, "eps_phi": None, "eps_z": None, "bulk_ratio": 1000.0, "bulk_ratio_reached": 80.0,
              "reached": {"eps_phi": 0.12, "eps_z": 0.06, "gamma": 0.0}}
     film = {**done, "eps_phi": 0.101}
-    mesh = {**short, "bulk_ratio_reached": 600.0, "reached": {"eps_phi": 1.02 * ramp[2]["eps_phi"], "eps_z": 0.05}}
+    mesh = {**short, "bulk_ratio_reached": 600.0, "reached": {"eps_phi": 1.02 * ramp[2]["eps_phi"], "eps_z": 0.05},
+            "stable": False}
     bulk = {**done, "bulk_ratio": 2000.0, "eps_phi": 0.099}
     rows = [check.point_row((2.0, 0.03), {"base": done, "film": film, "mesh": mesh, "bulk": bulk}, {"eps_phi": 0.446, "eps_z": 0.08},
                             {"k_factor": 4.2, "side": ""}, 0.428),
@@ -189,6 +190,10 @@ def test_check_rows_take_the_stiffest_bulk_modulus_reached_and_draw():
     assert first.eps_phi_3d_Kinf == pytest.approx(0.08) and first.eps_z_3d_Kinf == pytest.approx(0.05)
     assert pd.isna(second.eps_phi_3d_Kinf)  # no converged ramp: no limit
     assert second.eps_phi_3d == 0.12 and second.bulk_ratio_reached == 80.0 and not second.converged
+    assert first.bulk_ratio_mesh == 600.0 and first.bulk_ratio_film == 1000.0 and first.stable_mesh is False
+    assert first.stable and first.shifted_iterations == 3 and pd.isna(second.bulk_ratio_film)
+    assert convergence_note(first.to_dict()) == "\nfilm +1.0/+0.0 %\nmesh +2.0/+0.0 %\n(at K = 600 mu)"
+    assert convergence_note(second.to_dict()) == ""
     assert check.paper_value({"paper": [[2.0, 0.03, 0.428]]}, (2.0, 0.03)) == 0.428
     assert len(plot_cell_3d_check(frame).axes) == 2
 

@@ -103,6 +103,10 @@ def point_row(point, runs: dict, two_d: dict, match: dict, paper) -> dict:
     """One line of the table: a point's 3D strains and cost, the 2D ones at ``k = 1``, the paper's, the match.
 
     ``runs``: the point's 3D records by kind (``base`` and any of ``film``, ``mesh``, ``bulk``).
+    Per run kind the relative changes ``rel_<strain>_<kind>`` at equal ``K``, the ``K / mu`` they
+    are taken at (``bulk_ratio_<kind>``: the run's stated ``K``, or the stiffest it reached) and
+    whether the run's last state is a stable equilibrium (``stable_<kind>``: its tangent positive
+    definite); ``stable`` and ``shifted_iterations`` the base run's.
     """
     base = runs["base"]
     got = run_strains(base)
@@ -116,9 +120,13 @@ def point_row(point, runs: dict, two_d: dict, match: dict, paper) -> dict:
     row["eps_phi_paper"] = paper
     row["k_factor_match"] = match.get("k_factor")
     row["k_match_side"] = match.get("side", "")
+    row["stable"], row["shifted_iterations"] = base.get("stable"), base.get("shifted_iterations")
     for kind in ("film", "mesh", "bulk"):
         for key in STRAINS:
             row[f"rel_{key}_{kind}"] = _relative(runs.get(kind), base, key)
+        run = runs.get(kind) or {}
+        row[f"bulk_ratio_{kind}"] = run_strains(run).get("bulk_ratio_reached")  # the K of its comparison
+        row[f"stable_{kind}"] = run.get("stable")
     last = (base.get("bulk_path") or base.get("path") or [{}])[-1]
     row["max_abs_dilatation"] = last.get("max_abs_dilatation")
     row["max_lock_fraction"] = last.get("max_lock_fraction")

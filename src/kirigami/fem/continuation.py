@@ -9,25 +9,31 @@ is spent far short of ``t = 1``.  Here each step ``t_n -> t_n + dt``
 * starts from the secant predictor ``z_n + (z_n - z_{n-1}) dt / (t_n - t_{n-1})`` (the
   linear extrapolation of the last two converged states; ``z_n`` when it is not admissible
   or on the first step);
-* is solved by :func:`kirigami.fem.newton.newton` (Armijo line search, exact tangent) to the
-  looser ``path_rtol`` short of ``t = 1`` and to ``rtol`` at ``t = 1``;
+* is solved by :func:`kirigami.fem.newton.newton` (Armijo line search, exact tangent) with the
+  shifted direction of :class:`kirigami.fem.shifted_newton.ShiftedSolver`,
+  ``(K + tau D) p = -r`` with the smallest shift ``tau >= 0`` that makes the tangent positive
+  definite (plain Newton where it is), to the looser ``path_rtol`` short of ``t = 1``
+  and to ``rtol`` at ``t = 1``;
 * sets the next increment from the iterations ``n_it`` it took, ``dt <- dt min(grow,
   max(1/2, sqrt(target / n_it)))`` (Deuflhard's rule of thumb for Newton-type continuation:
   the predictor error is ``O(dt^2)``), with no growth on the step after a failure;
 * on a failure halves ``dt`` and retries from the same state.  Only ``max_failures``
   *consecutive* failures, or ``dt < min_step``, end the ramp (``converged = False`` at
   the last ``t`` reached).
+
+The result counts the iterations that needed a shift and says whether the tangent of the
+last converged state is positive definite (``stable``: a stable equilibrium).
 """
 
 from __future__ import annotations
 
 import logging
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from kirigami.fem import linsolve
 from kirigami.fem.newton import NewtonSettings, PathResult, newton
+from kirigami.fem.shifted_newton import ShiftedSolver, ShiftSettings, gradient_and_tangent, positive_definite
 
 log = logging.getLogger("kirigami")
 
@@ -43,6 +49,7 @@ class ContinuationSettings:
     grow: float = 1.5
     target_iterations: int = 5
     max_failures: int = 8
+    shift: ShiftSettings = field(default_factory=ShiftSettings)
 
     def __post_init__(self) -> None:
         if not 0 < self.min_step <= self.first_step <= self.max_step <= 1:
@@ -50,6 +57,15 @@ class ContinuationSettings:
                              f"<= max_step {self.max_step} <= 1 is required")
         if self.grow < 1 or self.target_iterations < 1 or self.max_failures < 1:
             raise ValueError("continuation: grow >= 1, target_iterations >= 1 and max_failures >= 1 are required")
+
+
+@dataclass
+class ContinuationResult(PathResult):
+    """A :class:`kirigami.fem.newton.PathResult` with the Newton iterations that needed a shift and
+    whether the tangent of the last converged state (``z0`` if none) is positive definite."""
+
+    shifted_iterations: int = 0
+    stable: bool | None = None
 
 
 def predictor(problem, history: list, target: float) -> np.ndarray:
@@ -64,23 +80,26 @@ def predictor(problem, history: list, target: float) -> np.ndarray:
 
 
 def continuation(problem, z0: np.ndarray, s: NewtonSettings, c: ContinuationSettings = ContinuationSettings(),
-                 describe=None) -> PathResult:
+                 describe=None) -> ContinuationResult:
     """Follow ``problem``'s equilibrium from ``z0`` (converged at ``t = 0``) to ``t = 1`` (module docstring).
 
-    Returns a :class:`kirigami.fem.newton.PathResult`: ``load`` the last ``t`` reached,
-    ``steps`` the converged states (``load``, ``iterations``, ``residual`` and ``describe(z)``),
-    ``cutbacks`` the failed steps in all.
+    Returns a :class:`ContinuationResult`: ``load`` the last ``t`` reached, ``steps`` the
+    converged states (``load``, ``iterations``, ``shifted``, ``residual`` and ``describe(z)``),
+    ``cutbacks`` the failed steps in all, ``shifted_iterations``, ``stable``.
     """
-    out = PathResult(z=z0.copy(), converged=False, load=0.0)
-    solver = linsolve.DirectSolver(s.linear_solver)
+    out = ContinuationResult(z=z0.copy(), converged=False, load=0.0)
+    solver = ShiftedSolver(s.linear_solver, c.shift)
     history, dt, failures = [(0.0, z0.copy())], c.first_step, 0
     while history[-1][0] < 1.0 - 1e-12:
         t, z = history[-1]
         target = min(1.0, t + dt)
         step_settings = s if target >= 1.0 else replace(s, rtol=max(s.rtol, s.path_rtol))
+        solver.start_step()
         ok, z_new, its, res, reason = newton(problem, predictor(problem, history, target), target, step_settings,
                                              out.timing, solver)
+        shifted = solver.shifted
         out.iterations += its
+        out.shifted_iterations += shifted
         if not ok:
             out.cutbacks += 1
             failures += 1
@@ -91,14 +110,19 @@ def continuation(problem, z0: np.ndarray, s: NewtonSettings, c: ContinuationSett
                 break
             continue
         history = [history[-1], (target, z_new)]
-        step = {"load": target, "iterations": its, "residual": res, **(describe(z_new) if describe else {})}
+        step = {"load": target, "iterations": its, "shifted": shifted, "residual": res,
+                **(describe(z_new) if describe else {})}
         out.steps.append(step)
-        log.info("continuation t %.4f converged in %d iterations, |r| = %.2e %s", target, its, res,
-                 " ".join(f"{k}={v:.5g}" for k, v in step.items() if k not in ("load", "iterations", "residual")))
+        log.info("continuation t %.4f converged in %d iterations (%d shifted), |r| = %.2e %s", target, its, shifted,
+                 res, " ".join(f"{k}={v:.5g}" for k, v in step.items()
+                               if k not in ("load", "iterations", "shifted", "residual")))
         factor = max(0.5, np.sqrt(c.target_iterations / max(its, 1)))
         dt = min(c.max_step, dt * min(c.grow if failures == 0 else 1.0, factor))
         failures = 0
     out.z, out.load = history[-1][1], float(history[-1][0])
     out.converged = bool(out.load >= 1.0 - 1e-12)
+    solver.release()
+    out.stable = positive_definite(gradient_and_tangent(problem)[1](out.z, out.load), s.linear_solver)
+    log.info("continuation: the tangent at t %.4f is %spositive definite", out.load, "" if out.stable else "not ")
     out.timing["linear"] = dict(solver.timing)
     return out

@@ -230,8 +230,10 @@ def solve_cell_3d(cfg: dict, H_over_L: float, d1_over_L: float, variant: SolidVa
     ``K0 = start_ratio mu`` (:func:`kirigami.fem.newton.solve_path`, the record's ``path``),
     then at ``Pbar`` the bulk modulus raised to ``K = bulk_ratio mu`` in ``ln K``
     (:class:`BulkRamp` followed by :func:`kirigami.fem.continuation.continuation` with the
-    secant predictor and ``BULK_RAMP``'s step control, the record's ``bulk_path``); the
-    strains are those at ``K``.  With the stated ``K`` from
+    secant predictor, the shifted Newton of :mod:`kirigami.fem.shifted_newton` and ``BULK_RAMP``'s
+    step control, the record's ``bulk_path``); the strains are those at ``K``, ``shifted_iterations``
+    the ramp's Newton iterations that needed a shift, ``stable`` whether the tangent at the last
+    ``K`` converged is positive definite.  With the stated ``K`` from
     the start, Newton crawls: the slit's bonded elastomer is pulled into a large
     hydrostatic tension whose geometric stiffness makes the tangent nearly singular.
     ``solver``: keys of the config's ``solver`` section replaced for this solve.
@@ -261,8 +263,10 @@ def solve_cell_3d(cfg: dict, H_over_L: float, d1_over_L: float, variant: SolidVa
             "converged": ramp.converged, "reason": ramp.reason, "bulk_ramp_reached": ramp.load,
             "newton_iterations": record["newton_iterations"] + ramp.iterations,
             "cutbacks": record["cutbacks"] + ramp.cutbacks, "solve_s": record["solve_s"] + time.perf_counter() - t1,
+            "shifted_iterations": ramp.shifted_iterations, "stable": ramp.stable,
             "bulk_path": [{"bulk_ratio": start.bulk_ratio * (variant.bulk_ratio / start.bulk_ratio) ** st["load"],
-                           **{k: st[k] for k in keys}} for st in ramp.steps],
+                           "iterations": st["iterations"], "shifted": st["shifted"], **{k: st[k] for k in keys}}
+                          for st in ramp.steps],
         })
         reached = ramp.steps[-1] if ramp.steps else {"load": 0.0, **record["path"][-1]}
         record["bulk_ratio_reached"] = start.bulk_ratio * (variant.bulk_ratio / start.bulk_ratio) ** reached["load"]

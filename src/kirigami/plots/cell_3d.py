@@ -17,9 +17,25 @@ SERIES = (("_3d", "3D, bonded (no spring)", "#b2182b"), ("_2d_k1", "2D, k factor
           ("_paper", "paper", "#1a1a1a"))
 
 
+def convergence_note(row: dict) -> str:
+    """Lines ``film -0.6/-0.6 %`` (``eps_phi`` / ``eps_z`` against the base at equal ``K``), with the
+    ``K / mu`` of the comparison where it is short of the stated one, for the convergence runs in ``row``."""
+    text = ""
+    for kind in ("film", "mesh"):
+        a, b = row.get(f"rel_eps_phi_{kind}"), row.get(f"rel_eps_z_{kind}")
+        if a is None or b is None or not (pd.notna(a) and pd.notna(b)):
+            continue
+        text += f"\n{kind} {100 * a:+.1f}/{100 * b:+.1f} %"
+        K = row.get(f"bulk_ratio_{kind}")
+        if pd.notna(K) and K < row["bulk_ratio"]:
+            text += f"\n(at K = {K:.0f} mu)"
+    return text
+
+
 def plot_cell_3d_check(frame: pd.DataFrame):
-    """Bars of ``eps_phi`` and ``eps_z`` per point: 3D, 2D at ``k = 1``, the paper; the matching ``k`` above."""
-    fig, axes = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    """Bars of ``eps_phi`` and ``eps_z`` per point: 3D, 2D at ``k = 1``, the paper; below each point the
+    matching ``k`` and the convergence runs' changes (:func:`convergence_note`)."""
+    fig, axes = plt.subplots(1, 2, figsize=(10, 5), constrained_layout=True)
     x = np.arange(len(frame))
     labels = [f"H/L={r.H_over_L:g}\nd1/L={r.delta1_over_L:g}" for r in frame.itertuples()]
     for ax, key in zip(axes, ("eps_phi", "eps_z")):
@@ -38,8 +54,9 @@ def plot_cell_3d_check(frame: pd.DataFrame):
                                                   if r.k_match_side else "k: -")
         if not bool(r.converged):  # the ramp in K stopped short: the 3D strains are upper bounds
             text += f"\nK = {r.bulk_ratio_reached:.0f} mu of {r.bulk_ratio:.0f}:\n3D an upper bound"
+        text += convergence_note(r._asdict())
         axes[0].annotate(text, (xi, 0), xytext=(0, -38), textcoords="offset points", ha="center", va="top",
-                         fontsize=8)
+                         fontsize=7)
     axes[0].legend(fontsize=8)
     fig.suptitle("3D check of the sheet model: hoop and axial strain at Pbar (k: 2D k factor matching the 3D eps_phi)")
     return fig
