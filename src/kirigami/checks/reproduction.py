@@ -185,24 +185,24 @@ def distances_agree(computed: dict, committed: dict, tol: Tolerance) -> bool:
 
 
 def table_distances_agree(computed: bytes, reference: bytes, tol: Tolerance) -> bool:
-    """Whether a table of designs (:data:`DESIGN_TABLES`) agrees as its designs do: the same columns and rows,
-    every ``*_mm`` column within ``tol.design_mm``, every ``*_over_R`` column within ``tol.design_mm / R_mm``,
-    the optimisers' evaluation counts left out (a cost, like Newton's), and every other column as
-    :func:`compare_table` compares it (the rows' keys: ``n_z``, ``n_phi``, ``R_mm``...)."""
-    a, b = pd.read_csv(io.BytesIO(computed)), pd.read_csv(io.BytesIO(reference))
-    if tol.design_mm <= 0 or list(a.columns) != list(b.columns) or len(a) != len(b) or "R_mm" not in b:
+    """Whether a table of designs (:data:`DESIGN_TABLES`) agrees as its designs do: :func:`compare_table`'s
+    verdict, except that a ``*_mm`` column may differ by ``tol.design_mm``, an ``*_over_R`` column by
+    ``tol.design_mm / R_mm``, and the optimisers' evaluation counts not at all (a cost, like Newton's); every
+    other column (the rows' keys: ``n_z``, ``n_phi``, ``R_mm``...) must reproduce as it is."""
+    table = compare_table(computed, reference, tol)
+    if tol.design_mm <= 0 or table["faults"]:
         return False
-    for c in (c for c in b.columns if compared(str(c)) and c != "evaluations"):
-        x, y = a[c], b[c]
-        if x.dtype.kind not in "fiub" or y.dtype.kind not in "fiub":
-            ok = all(_text(u) == _text(v) for u, v in zip(x, y))
-        elif str(c).endswith("_mm") and c != "R_mm":
-            ok = bool(np.all(np.abs(x.to_numpy(float) - y.to_numpy(float)) <= tol.design_mm))
-        elif str(c).endswith("_over_R"):
-            ok = bool(np.all(np.abs(x.to_numpy(float) - y.to_numpy(float)) <= tol.design_mm / b["R_mm"].to_numpy(float)))
+    a, b = pd.read_csv(io.BytesIO(computed)), pd.read_csv(io.BytesIO(reference))
+    for c, v in table["columns"].items():
+        if v["ok"] or c == "evaluations":
+            continue
+        if c.endswith("_mm") and c != "R_mm":
+            limit = tol.design_mm
+        elif c.endswith("_over_R") and "R_mm" in b:
+            limit = tol.design_mm / b["R_mm"].to_numpy(float)
         else:
-            ok = bool(tol.close(x.to_numpy(float), y.to_numpy(float)).all())
-        if not ok:
+            return False
+        if not np.all(np.abs(a[c].to_numpy(float) - b[c].to_numpy(float)) <= limit):
             return False
     return True
 

@@ -32,8 +32,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from kirigami.fem.newton import NewtonSettings, PathResult, newton
-from kirigami.fem.shifted_newton import ShiftedSolver, ShiftSettings, gradient_and_tangent, positive_definite
+from kirigami.fem.newton import NewtonSettings, PathResult, gradient_and_tangent, newton
+from kirigami.fem.shifted_newton import ShiftedSolver, ShiftSettings, positive_definite
 
 log = logging.getLogger("kirigami")
 

@@ -68,7 +68,7 @@ class PathResult:
     timing: dict = field(default_factory=lambda: {"assemble_s": 0.0, "solve_s": 0.0, "line_search_s": 0.0})
 
 
-def _split(problem):
+def gradient_and_tangent(problem):
     """``(gradient, tangent)`` of a problem: its own, or both taken from ``assemble``."""
     if hasattr(problem, "tangent"):
         return problem.gradient, problem.tangent
@@ -83,7 +83,7 @@ def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict,
     accepted full step (the usual case) hands the next iteration its residual
     and costs no separate energy evaluation.
     """
-    gradient, tangent = _split(problem)
+    gradient, tangent = gradient_and_tangent(problem)
     scale = problem.force_scale
     t0 = time.perf_counter()
     Pi, r = gradient(z, load)

@@ -148,13 +148,6 @@ def positive_definite(K, method: str = "auto") -> bool:
         chol.release()
 
 
-def gradient_and_tangent(problem):
-    """``(gradient, tangent)`` of a problem: its own, or both taken from ``assemble``."""
-    if hasattr(problem, "tangent"):
-        return problem.gradient, problem.tangent
-    return (lambda z, load: problem.assemble(z, load)[:2]), (lambda z, load: problem.assemble(z, load)[2])
-
-
 class ShiftedSolver:
     """The Newton direction ``p = -(K + tau D)^-1 r`` as the linear solver of :func:`kirigami.fem.newton.newton`
     (called with ``b = -r``): the smallest ``tau`` of the sequence (module docstring) for which
