@@ -1,18 +1,21 @@
 # make reproduce : set up .venv, recompute the whole study from scratch (snakemake -c2 --forceall) and
 #                  compare it with the committed results (results/reproduction.json; exit 1 if not reproduced)
-# make test      : set up .venv and run the tests, a dry run and a smoke run of the workflow
+# make test      : set up .venv, a dry run of the study (nothing to do) and the tests, among them a smoke run
+#                  of every rule (tests/test_smoke.py)
 # make bench     : the benchmarks (on demand; figures to results/benchmarks/)
 VENV    := .venv
 PY      := $(VENV)/bin/python
 STAMP   := $(VENV)/.installed
-SMOKE   := smoke_out
+# the tests' workers: the smoke run of every rule (tests/test_smoke.py) and the Slurm run start first and
+# the rest fill in around them; one BLAS thread each (tests/conftest.py)
+PYTEST_JOBS ?= -n 3
 # A fresh checkout's files all get the checkout time, so Snakemake would see some committed results as
 # older than their inputs, and it has no record of the params and code that made them.  `make setup`
 # declares the committed results current once (workflow/mark_current.sh: on a clean checkout with no
 # Snakemake records yet, `snakemake --touch --forceall`); `make reproduce` then checks that claim.
 STATE   := .snakemake/kirigami-known-state
 
-.PHONY: setup state reproduce test bench clean-smoke
+.PHONY: setup state reproduce test bench
 
 # constraints.txt pins every package at the version the project is tested with (Linux x86_64,
 # Python 3.11); `make setup` installs through it.  After a deliberate upgrade inside .venv,
@@ -42,14 +45,8 @@ reproduce: $(STAMP)
 	$(PY) -m kirigami.pipeline.reproduction --reference HEAD --out results/reproduction.json
 
 test: $(STAMP) $(STATE)
-	$(VENV)/bin/pytest -q -n 2
 	$(VENV)/bin/snakemake -n -q
-	rm -rf $(SMOKE)
-	$(VENV)/bin/snakemake -c2 --configfile tests/smoke.yaml --forceall -q
-	$(PY) -c "import pandas as pd; t = pd.read_csv('$(SMOKE)/tables/cell_strains.csv'); assert t.converged.all(), t; print(t)"
+	$(VENV)/bin/pytest -q $(PYTEST_JOBS) --dist loadfile --no-loadscope-reorder
 
 bench: $(STAMP)
 	$(PY) -m benchmarks --write
-
-clean-smoke:
-	rm -rf $(SMOKE)

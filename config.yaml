@@ -142,6 +142,9 @@ balloons:                   # Fig. 1e-g: 20 x 8 balloons predicted from the tabl
       first_column: 0
       columns_per_row: 0.25
 
+products:                   # what `all` makes for each design besides the design: render, inflation shapes/figure/movie, cut files
+  designs: all              # all | [names]: the designs that get them (the others' on demand: snakemake <the file>)
+
 render:                     # pyvista off-screen renders (rule render), one per design with a shape.vtp
   extra_designs: [squash, calabash]  # more designs/<name>/ folders to render besides designs and balloons (e.g. squash)
 
@@ -240,7 +243,7 @@ cell_3d:                    # on-demand 3D check of the sheet model (issue 18; t
   convergence:              # the convergence points again with one change each:
     layers_film: 4          # film 2 -> 4 layers
     size_factor: 2.8        # in-plane mesh 4 -> 2.8 times the cell's sizes
-  convergence_points: [[0.5, 0.02], [1.0, 0.10]]   # the film runs ((2.0, 0.03) not made: docs/model.md section 12)
+  convergence_points: [[2.0, 0.03], [0.5, 0.02], [1.0, 0.10]]   # the film runs (default: every point)
   mesh_points: [[2.0, 0.03], [0.5, 0.02], [1.0, 0.10]]   # the in-plane mesh runs (default convergence_points)
   bulk_check: [1.0, 0.10]   # a point [H/L, delta1/L] solved again at 2 K, or null
   k_bounds: [0.01, 1000.0]  # k_factor range searched for the 2D model's match of the 3D hoop strain

@@ -1,11 +1,20 @@
-import copy
-import shutil
-from pathlib import Path
+import os
 
-import pytest
-import yaml
+# one BLAS/PARDISO thread per test process, as the workflow gives each job (workflow/rules/common.smk):
+# with `pytest -n 2` on two cores, MKL's default of a thread per core oversubscribes them and its
+# threads spin-wait (a quarter of the suite's CPU time).  Set before numpy loads MKL; inherited by
+# every Snakemake run a test starts.
+for _var in ("MKL_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
 
-from design_tables import fast_config, write_cell_table, write_ring_table
+import copy  # noqa: E402
+import shutil  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import pytest  # noqa: E402
+import yaml  # noqa: E402
+
+from design_tables import fast_config, write_cell_table, write_ring_table  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -46,3 +55,16 @@ def config_file(tmp_path_factory):
     p = d / "config.yaml"
     p.write_text(yaml.safe_dump(cfg))
     return p
+
+
+#: the modules that run longest (a Slurm run, a pip install, runs of the workflow), longest first: collected
+#: first, so that `pytest -n 2 --dist loadfile --no-loadscope-reorder` (make test) starts them at once and the other worker
+#: fills in with the short ones, instead of ending on one of them with the other worker idle
+SLOW_MODULES = ("test_smoke.py", "test_slurm.py", "test_reproduction.py", "test_install.py", "test_figure_rules.py",
+                "test_ring_column.py", "test_cli_tool.py", "test_removal.py", "test_fe_loop.py",
+                "test_supercell.py", "test_interrupt.py")
+
+
+def pytest_collection_modifyitems(items):
+    rank = {name: i for i, name in enumerate(SLOW_MODULES)}
+    items.sort(key=lambda item: rank.get(item.path.name, len(rank)))  # stable: the rest keep their order

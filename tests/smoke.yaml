@@ -71,6 +71,11 @@ removal:
   supercell:
     cells:
       - [2.0, 0.02]
+inflation:
+  frames: 3
+  movie_size: [160, 120]
+products:                 # one design of each kind gets its render, inflation and cut files: the rules' wiring
+  designs: [jar, hook, fig1g, squash, calabash]
 column:
   designs: [jar]
   row_ranges: {}

@@ -95,9 +95,10 @@ def test_tables_are_byte_identical(two_runs):
     assert (a / "cell_strains.csv").read_bytes() == (b / "cell_strains.csv").read_bytes()
 
 
-def test_table_is_the_same_in_a_single_threaded_process(two_runs, tmp_path):
+def test_table_is_the_same_with_two_blas_threads(two_runs, tmp_path):
+    # the runs above have one BLAS/PARDISO thread (tests/conftest.py); this process gets two
     (a, _), _ = two_runs
-    env = {**os.environ, "MKL_NUM_THREADS": "1", "OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1"}
+    env = {**os.environ, "MKL_NUM_THREADS": "2", "OMP_NUM_THREADS": "2", "OPENBLAS_NUM_THREADS": "2"}
     code = ("import sys; sys.path.insert(0, 'tests'); from pathlib import Path; import test_determinism as t; "
             f"t.sweep(t.tiny_config(), Path({str(tmp_path)!r}))")
     subprocess.run([sys.executable, "-c", code], cwd=ROOT, env=env, check=True, capture_output=True, timeout=120)

@@ -25,6 +25,7 @@ from kirigami.design.strip_rows import StripAxisymmetricProblem, bulb_frame, str
 from kirigami.inputs.tables import load_cell_table, load_ring_table
 from kirigami.inputs.targets import Target
 from kirigami.pipeline import inflation as stage
+from kirigami.pipeline import plan
 from kirigami.pipeline.design import design_shape, save_polydata
 from kirigami.plots import inflation as fig
 
@@ -143,15 +144,15 @@ def test_refusals(cfg, tables, tmp_path):
     strip_rows = rows.assign(strip_removed=True, w_e_mm=2.0)
     with pytest.raises(inf.InflationError, match="strip table has no load path"):
         inf.InflationDesign("c", "strips", strip_rows, 16, PBAR, eq8)
-    with pytest.raises(stage.InflationConfigError, match="inflation.figure_fractions"):
-        stage.check_settings({**cfg, "inflation": {**cfg["inflation"], "figure_fractions": [0.3]}})
+    with pytest.raises(plan.InflationConfigError, match="inflation.figure_fractions"):
+        plan.check_settings({**cfg, "inflation": {**cfg["inflation"], "figure_fractions": [0.3]}})
 
 
 def test_shape_files_are_named_by_their_pressure(cfg):
-    files = stage.shape_files(cfg, "jar")
-    assert files[-1] == "shape_P6.40.vtp" and len(files) == len(stage.recorded_fractions(cfg))
-    assert stage.shape_files(cfg, "hook")[0] == "shape_P2.50.vtp"
-    assert {stage.inflation_designs(cfg)[n]["kind"] for n in ("squash", "calabash", "fig1e")} == {"squash", "strips",
+    files = plan.shape_files(cfg, "jar")
+    assert files[-1] == "shape_P6.40.vtp" and len(files) == len(plan.recorded_fractions(cfg))
+    assert plan.shape_files(cfg, "hook")[0] == "shape_P2.50.vtp"
+    assert {plan.inflation_designs(cfg)[n]["kind"] for n in ("squash", "calabash", "fig1e")} == {"squash", "strips",
                                                                                                   "balloon"}
 
 
@@ -176,7 +177,7 @@ def test_rule_writes_shapes_record_and_figure(cfg, files, tables, tmp_path):
     jar.rows().to_csv(tmp_path / "design.csv", index=False)
     save_polydata(design_shape(jar), tmp_path / "shape.vtp")
     cfg = {**cfg, "load": {"Pbar_N_per_mm": PBAR, "path_fractions": list(FRACTIONS)}}
-    out = {"shapes": [tmp_path / f for f in stage.shape_files(cfg, "jar")], "rows": tmp_path / "rows.csv",
+    out = {"shapes": [tmp_path / f for f in plan.shape_files(cfg, "jar")], "rows": tmp_path / "rows.csv",
            "lines": tmp_path / "lines.csv", "record": tmp_path / "inflation.json"}
     stage.design_inflation(cfg, "jar", stage.read_tables(cfg, files[2], files[3]),
                            {"design": tmp_path / "design.csv", "shape": tmp_path / "shape.vtp"}, out)

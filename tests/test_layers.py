@@ -17,7 +17,7 @@ SRC = Path(__file__).resolve().parents[1] / "src"
 PACKAGE = SRC / "kirigami"
 
 # bottom to top: a module may import from its own layer or the layers below it
-LAYERS = ["files", "geometry", "fem", "inputs", "models", "design", "checks", "plots", "pipeline", "cli"]
+LAYERS = ["files", "units", "geometry", "fem", "inputs", "models", "design", "checks", "plots", "pipeline", "cli"]
 MAX_MODULE_LINES = 400
 MAX_FUNCTION_LINES = 80
 

@@ -49,6 +49,14 @@ def cell_3d_run_params():
 
 
 DESIGNS = [k for k in config["designs"] if k not in ("optimisers", "resolution")]
+#: ``products.designs``: the designs whose renders, inflation shapes, inflation figures and movies and cut files
+#: the target ``all`` asks for ("all", or a list of names; the others' stay buildable by naming their files)
+PRODUCT_DESIGNS = config.get("products", {}).get("designs", "all")
+
+
+def with_products(names):
+    """``names`` cut to :data:`PRODUCT_DESIGNS` (every one when it is "all"), in their order."""
+    return list(names) if PRODUCT_DESIGNS == "all" else [n for n in names if n in PRODUCT_DESIGNS]
 REMOVAL_DESIGNS = ("squash", "calabash")
 
 

@@ -1,10 +1,10 @@
 # Fabrication files of every design folder: the cut file as DXF and 1:1 PDF, the shape as STL/PLY.
 # Reads only what the design rules wrote, so no design is recomputed.
-from kirigami.pipeline import render as krender
+from kirigami.pipeline import plan as kplan
 
 # the designs, the balloons and every folder a rule writes a literal shape.vtp into (squash, calabash, ...)
 EXPORT_NAMES = list(dict.fromkeys(DESIGNS + list(config["balloons"]["cases"])
-                                  + krender.shape_names(workflow.rules, f"{OUT}/designs")))
+                                  + kplan.shape_names(workflow.rules, f"{OUT}/designs")))
 
 
 rule export:
@@ -35,5 +35,5 @@ rule export:
         "../scripts/export.py"
 
 
-ALL_TARGETS += expand(f"{OUT}/designs/{{name}}/{{f}}", name=EXPORT_NAMES,
+ALL_TARGETS += expand(f"{OUT}/designs/{{name}}/{{f}}", name=with_products(EXPORT_NAMES),
                       f=["cut_pattern.dxf", "cut_pattern.pdf", "shape.stl", "shape.ply"])

@@ -1,10 +1,10 @@
 # Every design along its inflation (issue 17): its shape at each recorded pressure of the load-path tables,
 # the figure of its shapes at several pressures, and its movie from the deflated cylinder to the design pressure.
-from kirigami.pipeline import inflation as kinflation
+from kirigami.pipeline import plan as kplan
 
-INFLATION = kinflation.inflation_designs(config) if "inflation" in config else {}
+INFLATION = kplan.inflation_designs(config) if "inflation" in config else {}
 if INFLATION:
-    kinflation.check_settings(config)  # each error names its key (inflation.figure_fractions, ...)
+    kplan.check_settings(config)  # each error names its key (inflation.figure_fractions, ...)
 INFLATION_NAMES = list(INFLATION)
 
 
@@ -22,7 +22,7 @@ for _name in INFLATION_NAMES:
             cell_path=f"{OUT}/tables/cell_strains_path.csv",
             ring_path=f"{OUT}/tables/ring_path.csv",
         output:
-            shapes=[f"{OUT}/designs/{_name}/{f}" for f in kinflation.shape_files(config, _name)],
+            shapes=[f"{OUT}/designs/{_name}/{f}" for f in kplan.shape_files(config, _name)],
             rows=[f"{OUT}/designs/{_name}/inflation_rows.csv"],
             lines=[f"{OUT}/designs/{_name}/inflation_lines.csv"],
             record=[f"{OUT}/designs/{_name}/inflation.json"],
@@ -39,7 +39,8 @@ for _name in INFLATION_NAMES:
         script:
             "../scripts/inflation_shapes.py"
 
-    ALL_TARGETS += list(getattr(rules, f"inflation_{_name}").output)
+    if with_products([_name]):
+        ALL_TARGETS += list(getattr(rules, f"inflation_{_name}").output)
 
 
 rule inflation_figure:
@@ -95,4 +96,4 @@ rule inflation_movie:
         "../scripts/inflation.py"
 
 
-ALL_TARGETS += [f"{OUT}/figures/{n}_inflation.{ext}" for n in INFLATION_NAMES for ext in ("png", "gif")]
+ALL_TARGETS += [f"{OUT}/figures/{n}_inflation.{ext}" for n in with_products(INFLATION_NAMES) for ext in ("png", "gif")]

@@ -1,9 +1,9 @@
 # Fig. 1e-g balloons (tables -> non-planar centre line), 3D renders of every design, provenance of the results.
-from kirigami.pipeline import render as krender
+from kirigami.pipeline import plan as kplan
 
 BALLOONS = list(config["balloons"]["cases"])
 # every design folder some rule writes a shape.vtp into (designs, balloons, squash, calabash, ...), and extra names
-RENDER_NAMES = list(dict.fromkeys(DESIGNS + BALLOONS + krender.shape_names(workflow.rules, f"{OUT}/designs")
+RENDER_NAMES = list(dict.fromkeys(DESIGNS + BALLOONS + kplan.shape_names(workflow.rules, f"{OUT}/designs")
                                   + config["render"]["extra_designs"]))
 if set(BALLOONS) & set(DESIGNS):
     raise ValueError(f"balloons.cases and designs share the name(s) {sorted(set(BALLOONS) & set(DESIGNS))}: "
@@ -83,7 +83,10 @@ rule render:
 
 ALL_TARGETS += expand(f"{OUT}/designs/{{name}}/{{f}}", name=BALLOONS, f=["design.csv", "summary.json", "cut_pattern.svg", "shape.vtp"])
 ALL_TARGETS += [f"{OUT}/figures/fig1_balloons.png"]
-ALL_TARGETS += expand(f"{OUT}/figures/render_{{name}}.png", name=RENDER_NAMES)
+ALL_TARGETS += expand(f"{OUT}/figures/render_{{name}}.png", name=with_products(RENDER_NAMES))
+if PRODUCT_DESIGNS != "all" and set(PRODUCT_DESIGNS) - set(RENDER_NAMES + EXPORT_NAMES + INFLATION_NAMES):
+    raise ValueError(f"products.designs: unknown design(s) {sorted(set(PRODUCT_DESIGNS) - set(RENDER_NAMES + EXPORT_NAMES + INFLATION_NAMES))}; "
+                     f"allowed: all, or names among {sorted(set(RENDER_NAMES + EXPORT_NAMES + INFLATION_NAMES))}")
 
 
 rule provenance:
@@ -100,7 +103,7 @@ rule provenance:
     params:
         out_dir=lambda wildcards, output: os.path.dirname(output.json) or ".",
         config=kconfig.as_plain(config),
-        rules=krender.rule_sections(workflow.rules, config),  # a file -> its rule -> the config sections it reads
+        rules=kplan.rule_sections(workflow.rules, config),  # a file -> its rule -> the config sections it reads
     resources:
         mem_mb=300,
         runtime=5,

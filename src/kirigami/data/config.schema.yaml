@@ -325,6 +325,19 @@ properties:
             columns_per_row: {type: number, minimum: -10, maximum: 10, description: "stiff column advance per row (0: one column, planar bend; otherwise the balloon also twists)"}
             delta1_over_L: {$ref: "#/$defs/delta1_over_L"}
 
+  products:
+    type: object
+    additionalProperties: false
+    description: what the target all makes for each design besides the design itself
+    properties:
+      designs:
+        description: >
+          the designs that get their render, inflation shapes, inflation figure and movie and cut files: all, or a
+          list of their names (the others' are made on demand, by naming the file)
+        oneOf:
+          - {const: all}
+          - {type: array, minItems: 1, uniqueItems: true, items: {type: string, minLength: 1}}
+
   render:
     type: object
     additionalProperties: false

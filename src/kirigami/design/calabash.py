@@ -23,7 +23,7 @@ from kirigami.design.summary import table_record
 from kirigami.geometry.sheet import Sheet
 from kirigami.inputs.tables import CellTable, StripTable, file_digest
 from kirigami.inputs.targets import Target
-from kirigami.models.strip import KPA
+from kirigami.units import KPA
 
 
 @dataclass

@@ -42,8 +42,8 @@ from kirigami.design.strip_rows import StripHoop, strip_hoop
 from kirigami.inputs.pressure_tables import (SAME_PRESSURE, cell_path_frame, cell_table_at, recorded_pressures,
                                              ring_path_frame, ring_table_at)
 from kirigami.inputs.tables import CellTable, RingTable, TableError
-from kirigami.models.strip import KPA
 from kirigami.models.strip_removal import eps_total
+from kirigami.units import KPA
 
 #: the design kinds along the inflation: Eq. 1 rows, Eq. 1 rows with strips, a path, the squash, a balloon
 KINDS = ("axisymmetric", "strips", "path", "squash", "balloon")
@@ -331,11 +331,6 @@ def frame_pressures(Pbar: float, frames: int) -> np.ndarray:
     if int(frames) < 2:
         raise InflationError(f"inflation.frames = {frames}: a movie needs at least 2 frames (allowed: 2 to 500)")
     return np.linspace(0.0, float(Pbar), int(frames))
-
-
-def pressure_label(P_kPa: float) -> str:
-    """The pressure in a file name: kPa with two decimals (``6.40``, ``20.00``), 10 Pa apart at the least."""
-    return f"{float(P_kPa):.2f}"
 
 
 def measures(state: InflationState) -> dict:

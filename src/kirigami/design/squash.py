@@ -29,7 +29,7 @@ from kirigami.design.turning import path_measures, straighten
 from kirigami.geometry.sheet import Sheet
 from kirigami.inputs.tables import CellTable, RingTable, StripTable, file_digest
 from kirigami.inputs.targets import SquashTarget
-from kirigami.models.strip import KPA
+from kirigami.units import KPA
 
 log = logging.getLogger("kirigami")
 

@@ -69,7 +69,9 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.optimize import brentq
 
-KPA = 1.0e-3  # MPa per kPa
+from kirigami.units import KPA
+
+
 _N_LIN = 2001  # linear grid points of the segmentation in lam_phi
 _TAIL = np.logspace(-3.0, -13.0, 201)  # distances (fraction of the range) from the lock
 _NH_SPAN = 1.0e4  # neo-Hookean (Jm = inf): search up to lam_0 * _NH_SPAN

@@ -3,7 +3,7 @@ load path, from the deflated cylinder to its design pressure.
 
 * ``inflation`` (data, one job for every design: a few seconds): each design's shape at each recorded
   pressure of the load-path tables, ``designs/<name>/shape_P<kPa>.vtp``
-  (:func:`kirigami.design.inflation.pressure_label`), the rows' strains and the drawn lines at those
+  (:func:`kirigami.pipeline.plan.pressure_label`), the rows' strains and the drawn lines at those
   pressures and at 0 (``inflation_rows.csv``, ``inflation_lines.csv``) and ``inflation.json`` (measures per
   pressure, the pressures that could not be evaluated and why, the shape at the design pressure against the
   design's own ``shape.vtp``).  A design the load path cannot follow gets empty shapes and its reason.
@@ -13,9 +13,8 @@ load path, from the deflated cylinder to its design pressure.
   in ``Pbar`` (:mod:`kirigami.inputs.pressure_tables`).  The forward models are evaluated here (a few ms a
   frame, no FE and no optimiser); the drawing is :func:`kirigami.plots.inflation.movie_frames`.
 
-Also what ``inflation.smk`` asks at parse time: :func:`inflation_designs` (every design and its kind) and
-:func:`shape_files` (the names of a design's shapes), and :func:`check_settings` (the section against the
-load path, each error naming its key).
+What ``inflation.smk`` asks at parse time (the designs, their shapes' file names, the section's checks) is
+in :mod:`kirigami.pipeline.plan`, which imports none of the libraries this stage draws with.
 """
 
 from __future__ import annotations
@@ -31,14 +30,14 @@ import pandas as pd
 import pyvista as pv
 
 from kirigami.design.inflation import (InflationDesign, InflationError, PathTables, frame_pressures, measures,
-                                       pressure_label, shape_distance, state_at)
+                                       shape_distance, state_at)
 from kirigami.design.summary import table_record
 from kirigami.files import atomic_path, write_csv, write_json
 from kirigami.geometry.cut_file import read_cut_file
 from kirigami.inputs.targets import load_design_target
-from kirigami.models.strip import KPA
 from kirigami.pipeline.design import save_polydata
 from kirigami.pipeline.figure_files import save_figure
+from kirigami.pipeline.plan import InflationConfigError, inflation_designs, recorded_fractions
 from kirigami.plots import inflation as fig_inflation
 
 log = logging.getLogger("kirigami")
@@ -46,58 +45,6 @@ log = logging.getLogger("kirigami")
 #: the config sections the designs' forward models read along the inflation (rule ``inflation``; the figure
 #: and the movie read ``inflation`` besides)
 DATA_SECTIONS = ("geometry", "load", "ring", "elastomer", "removal", "balloons", "designs")
-
-
-class InflationConfigError(ValueError):
-    """An ``inflation`` section that does not fit the load path; the message names the key."""
-
-
-# --------------------------------------------------------------------------- parse time
-
-
-def inflation_designs(config: dict) -> dict[str, dict]:
-    """Every design of the study with its kind (:data:`kirigami.design.inflation.KINDS`), cells around and target:
-    ``designs`` (axisymmetric, path), ``balloons.cases`` (balloon), ``removal.squash`` (squash) and
-    ``removal.calabash`` (strips)."""
-    out = {}
-    for name, spec in config["designs"].items():
-        if isinstance(spec, dict) and spec.get("kind") in ("axisymmetric", "path"):
-            out[name] = {"kind": spec["kind"], "n_phi": int(spec["n_phi"]), "target": spec["target"]}
-    for name in config.get("balloons", {}).get("cases", {}):
-        out[name] = {"kind": "balloon", "n_phi": int(config["ring"]["n_cells"]), "target": None}
-    for name, kind in (("squash", "squash"), ("calabash", "strips")):
-        spec = config.get("removal", {}).get(name)
-        if isinstance(spec, dict) and "n_phi" in spec:
-            out[name] = {"kind": kind, "n_phi": int(spec["n_phi"]), "target": spec.get("target")}
-    return out
-
-
-def recorded_fractions(config: dict) -> list[float]:
-    """The fractions of ``Pbar`` the load-path tables record (``load.path_fractions`` and 1), ascending."""
-    return sorted({float(f) for f in config["load"].get("path_fractions", [1.0])} | {1.0})
-
-
-def shape_files(config: dict, name: str) -> list[str]:
-    """``shape_P<kPa>.vtp`` of design ``name`` at each recorded pressure, ``P = f Pbar / R``."""
-    spec = inflation_designs(config)[name]
-    R = spec["n_phi"] * config["geometry"]["L_mm"] / (2 * np.pi)
-    Pbar = config["load"]["Pbar_N_per_mm"]
-    return [f"shape_P{pressure_label(f * Pbar / R / KPA)}.vtp" for f in recorded_fractions(config)]
-
-
-def check_settings(config: dict) -> None:
-    """The ``inflation`` section against the load path: figure fractions recorded (or 0), file names distinct."""
-    section = config["inflation"]
-    allowed = [0.0, *recorded_fractions(config)]
-    bad = [f for f in section["figure_fractions"] if not np.isclose(allowed, f, rtol=0, atol=1e-9).any()]
-    if bad:
-        raise InflationConfigError(f"inflation.figure_fractions = {bad}: each must be 0 (deflated) or a recorded "
-                                   f"fraction of load.path_fractions (allowed: {allowed})")
-    for name in inflation_designs(config):
-        files = shape_files(config, name)
-        if len(set(files)) != len(files):
-            raise InflationConfigError(f"load.path_fractions: two recorded pressures of design {name} share a "
-                                       f"file name at 10 Pa resolution ({files}); space them further apart")
 
 
 # --------------------------------------------------------------------------- the rules

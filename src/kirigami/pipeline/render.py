@@ -1,7 +1,7 @@
 """The balloon and render stage (rules ``balloon``, ``fig1_balloons``, ``render``, ``provenance``).
 
-Also what ``render.smk`` asks at parse time: :func:`shape_names` (the design folders some rule writes a
-shape into) and :func:`rule_sections` (per rule, its outputs and the config sections it reads).
+What ``render.smk`` asks at parse time (the design folders some rule writes a shape into, the rules'
+sections for provenance.json) is in :mod:`kirigami.pipeline.plan`.
 """
 
 from __future__ import annotations
@@ -18,7 +18,6 @@ import numpy as np
 import pandas as pd
 import pyvista as pv
 from PIL import Image
-from snakemake.io import regex_from_filepattern
 
 from kirigami.design.balloons import BalloonSettings, balloon_summary, build_balloon
 from kirigami.design.summary import table_record
@@ -96,29 +95,6 @@ def render(smk) -> None:
 
 
 # --------------------------------------------------------------------------- provenance
-
-
-def shape_names(rules, designs_dir: str) -> list[str]:
-    """Names ``<name>`` of the rules' literal outputs ``<designs_dir>/<name>/shape.vtp`` (the render rule's designs)."""
-    pat = re.compile(re.escape(designs_dir.rstrip("/")) + r"/([^/{}]+)/shape\.vtp$")
-    return [m.group(1) for r in rules for o in r.output if (m := pat.match(str(o)))]
-
-
-def rule_sections(rules, config) -> dict:
-    """For provenance.json, per rule (Snakemake's ``workflow.rules``): its output patterns, their regexes and
-    the config sections its params hold (``section(...)`` dicts; a change in them reruns the rule)."""
-    out = {}
-    for r in rules:
-        if r.name in ("all", "provenance"):
-            continue
-        sections = set()
-        for value in r.params:
-            if isinstance(value, dict) and value and set(value) <= set(config):
-                sections |= set(value)
-        out[r.name] = {"outputs": [str(o) for o in r.output],
-                       "output_regex": [regex_from_filepattern(str(o)) for o in r.output],
-                       "config_sections": sorted(sections)}
-    return out
 
 
 def git_commit(directory) -> str | None:

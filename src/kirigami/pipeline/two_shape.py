@@ -33,8 +33,8 @@ from kirigami.pipeline.design import save_polydata
 from kirigami.pipeline.fe_loop import check_fe_rows
 from kirigami.pipeline.figure_files import save_figure
 from kirigami.plots.two_shape import plot_two_shape
+from kirigami.units import KPA
 
-KPA = 1e-3   # N/mm^2
 
 
 def state_Pbar(spec: dict, state: str, L: float) -> float:
