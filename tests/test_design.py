@@ -22,7 +22,7 @@ from kirigami.design.problems import PENALTY, AxisymmetricProblem, DesignError, 
 from kirigami.design.settings import DesignSpec
 from kirigami.design.smoothness import Regularised, regularise, roughness
 from kirigami.design.resolution import ResolutionStudy, resolution_table
-from kirigami.pipeline.design import run_design
+from kirigami.pipeline.design_figures import run_design
 from kirigami.pipeline.figure_files import save_figure
 from kirigami.plots.design import plot_resolution
 from kirigami.inputs.targets import load_target

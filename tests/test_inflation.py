@@ -25,6 +25,7 @@ from kirigami.design.strip_rows import StripAxisymmetricProblem, bulb_frame, str
 from kirigami.inputs.tables import load_cell_table, load_ring_table
 from kirigami.inputs.targets import Target
 from kirigami.pipeline import inflation as stage
+from kirigami.pipeline import inflation_figures
 from kirigami.pipeline import plan
 from kirigami.pipeline.design import design_shape, save_polydata
 from kirigami.plots import inflation as fig
@@ -160,9 +161,9 @@ def test_movie_has_the_frames_asked_for_and_they_differ(cfg, tables, tmp_path):
     """The rule's movie: ``frames`` frames, each different from the one before (the balloon inflates)."""
     rows = pd.DataFrame({"H_over_L": [0.5, 1.0, 1.5, 1.0], "delta1_over_L": [0.04, 0.1, 0.16, 0.02]})
     d = inf.InflationDesign("jar", "axisymmetric", rows, 25, PBAR, cfg)
-    shapes, captions = stage.movie_states(d, tables, 5)
+    shapes, captions = inflation_figures.movie_states(d, tables, 5)
     images = fig.movie_frames(shapes, captions, d.R, None, d.L, (160, 120))
-    stage.write_movie(images, tmp_path / "m.gif", 8)
+    inflation_figures.write_movie(images, tmp_path / "m.gif", 8)
     back = iio.imread(tmp_path / "m.gif", index=None)
     assert back.shape[:3] == (5, 120, 160)
     for a, b in zip(back[:-1], back[1:]):
@@ -189,5 +190,5 @@ def test_rule_writes_shapes_record_and_figure(cfg, files, tables, tmp_path):
     smk = SimpleNamespace(input=SimpleNamespace(lines=out["lines"], record=out["record"]),
                           output=SimpleNamespace(png=tmp_path / "f.png", pdf=None), wildcards=SimpleNamespace(name="jar"),
                           params=SimpleNamespace(cfg={"inflation": {"figure_fractions": [0.0, 0.5, 1.0]}}))
-    stage.inflation_figure(smk)
+    inflation_figures.inflation_figure(smk)
     assert (tmp_path / "f.png").stat().st_size > 10_000

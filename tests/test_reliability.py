@@ -30,7 +30,7 @@ from kirigami.geometry.mesh import load_mesh, save_mesh
 from kirigami.inputs.tables import load_cell_table, load_ring_table
 from kirigami.models import cell, ring
 from kirigami.pipeline.cells import write_solved
-from kirigami.pipeline.design import run_design
+from kirigami.pipeline.design_figures import run_design
 from kirigami.pipeline.figure_files import save_figure
 from kirigami.plots.cell import plot_cell_strains
 from kirigami.plots.ring import plot_ring

@@ -48,7 +48,7 @@ rule design_figure:
         mem_mb=1000,
         runtime=10,
     script:
-        "../scripts/design.py"
+        "../scripts/design_figures.py"
 
 
 rule jar_resolution:
@@ -90,7 +90,7 @@ rule jar_resolution_figure:
         mem_mb=1000,
         runtime=10,
     script:
-        "../scripts/design.py"
+        "../scripts/design_figures.py"
 
 
 ALL_TARGETS += expand(

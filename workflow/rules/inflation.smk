@@ -66,7 +66,7 @@ rule inflation_figure:
         mem_mb=600,
         runtime=5,
     script:
-        "../scripts/inflation.py"
+        "../scripts/inflation_figures.py"
 
 
 rule inflation_movie:
@@ -93,7 +93,7 @@ rule inflation_movie:
         mem_mb=1200,
         runtime=10,
     script:
-        "../scripts/inflation.py"
+        "../scripts/inflation_figures.py"
 
 
 ALL_TARGETS += [f"{OUT}/figures/{n}_inflation.{ext}" for n in with_products(INFLATION_NAMES) for ext in ("png", "gif")]

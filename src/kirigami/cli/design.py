@@ -15,7 +15,7 @@ from pathlib import Path
 
 from kirigami.cli.arguments import bounded_int
 from kirigami.files import log_to
-from kirigami.pipeline.design import design_figure_files
+from kirigami.pipeline.design_figures import design_figure_files
 from kirigami.pipeline.fe_loop import fe_check_design
 from kirigami.inputs import config as kconfig
 from kirigami.pipeline.removal import bulb_neck_design, strip_removal_design

@@ -1,19 +1,18 @@
-"""The inverse-design stage (rules ``design``, ``design_figure``, ``jar_resolution``, ``jar_resolution_figure``).
+"""The inverse-design stage's data (rules ``design``, ``jar_resolution``).
 
 Read the target and the tables, design (:mod:`kirigami.design`), write ``design.csv``, the summary,
-``cut_pattern.svg`` and ``shape.vtp`` atomically; the figures are drawn from those files by their own
-rules.  :func:`run_design` does all of it for one design (the ``kirigami design`` command).
+``cut_pattern.svg`` and ``shape.vtp`` atomically.  The figures are drawn from those files by their own
+rules (:mod:`kirigami.pipeline.design_figures`, which this module does not import: a design job loads
+no plotting library).
 """
 
 from __future__ import annotations
 
-import json
 import logging
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-import pandas as pd
 import pyvista as pv
 
 from kirigami.design.designs import Design, build_design
@@ -25,9 +24,7 @@ from kirigami.files import atomic_path, write_csv, write_json
 from kirigami.geometry.cut_file import write_svg
 from kirigami.inputs.pressure_tables import cell_table_at, path_table_of, ring_table_at
 from kirigami.inputs.tables import CellTable, RingTable, load_cell_table, load_ring_table
-from kirigami.inputs.targets import Target, TargetSettings, load_target
-from kirigami.pipeline.figure_files import save_figure
-from kirigami.plots import design as fig_design
+from kirigami.inputs.targets import Target, load_target
 
 log = logging.getLogger("kirigami")
 
@@ -110,38 +107,6 @@ def design_files(spec: DesignSpec, target_path, cell_table, ring_table, design_d
     return design
 
 
-def fe_records(paths) -> dict | None:
-    """The column check and FE-true loop a design figure overlays, from ``[column_check.csv,
-    fe_column_check.csv, fe_design.csv, fe_loop.json]`` (None when not given)."""
-    if not paths:
-        return None
-    before, after, rows, loop = paths
-    return {"before": pd.read_csv(before), "after": pd.read_csv(after), "design": pd.read_csv(rows),
-            "loop": json.loads(Path(loop).read_text())}
-
-
-def design_figure_files(name: str, design_csv, summary_json, png, pdf, fe_paths=None) -> None:
-    """The figure of a design (:func:`kirigami.plots.design.plot_design`) from its table and summary, with
-    its column FE before and after the FE-true loop when ``fe_paths`` (:func:`fe_records`) are given."""
-    record = json.loads(Path(summary_json).read_text())
-    settings = TargetSettings.from_config(record["target"].get("preparation", {}).get("settings"))
-    target = load_target(record["target"]["path"], record["kind"], settings)
-    fig = fig_design.plot_design(name, pd.read_csv(design_csv), record, target, fe_records(fe_paths))
-    save_figure(fig, png, pdf)
-
-
-def run_design(name: str, target_path, kind: str, n_rows: int, n_phi: int, cfg: dict, design_dir, figure_stem,
-               cell_table=None, ring_table=None, summary_name: str = "summary.json") -> Design:
-    """Design ``name`` and write ``design.csv``, ``summary.json``, ``cut_pattern.svg``, ``shape.vtp``
-    into ``design_dir`` and the figure ``figure_stem.png/.pdf`` (the ``kirigami design`` command)."""
-    spec = DesignSpec.from_config(name, kind, n_rows, n_phi, cfg)
-    design = design_files(spec, target_path, cell_table, ring_table, design_dir, summary_name)
-    stem = Path(figure_stem)
-    design_figure_files(name, Path(design_dir) / "design.csv", Path(design_dir) / summary_name,
-                        stem.with_name(stem.name + ".png"), stem.with_name(stem.name + ".pdf"))
-    return design
-
-
 # --------------------------------------------------------------------------- the rules
 
 
@@ -153,19 +118,8 @@ def design(smk) -> None:
                  Path(smk.output.design).parent, Path(smk.output.summary).name)
 
 
-def design_figure(smk) -> None:
-    """Rule ``design_figure``: ``<name>.png/.pdf`` from the design's table and summary."""
-    design_figure_files(smk.wildcards.name, smk.input.design, smk.input.summary, smk.output.png, smk.output.pdf,
-                        list(smk.input.fe) or None)
-
-
 def jar_resolution(smk) -> None:
     """Rule ``jar_resolution``: ``jar_resolution.csv``, the jar over ``n_z x n_phi`` (Fig. S12)."""
     study = ResolutionStudy.from_config(smk.params.cfg["designs"], smk.params.cfg["geometry"])
     frame = resolution_table(study, load_target(smk.input.target, "axisymmetric"), load_cell_table(smk.input.cell_table))
     write_csv(smk.output.csv, frame)
-
-
-def jar_resolution_figure(smk) -> None:
-    """Rule ``jar_resolution_figure``: Fig. S12 from ``jar_resolution.csv``."""
-    save_figure(fig_design.plot_resolution(pd.read_csv(smk.input.csv)), smk.output.png, smk.output.pdf)

@@ -28,7 +28,8 @@ from kirigami.files import write_csv, write_json
 from kirigami.geometry.cut_file import write_svg
 from kirigami.inputs.tables import StripTable, load_cell_table, load_ring_table, load_strip_table
 from kirigami.inputs.targets import TargetSettings, load_squash_target, load_target
-from kirigami.pipeline.design import fe_records, save_polydata
+from kirigami.pipeline.design import save_polydata
+from kirigami.pipeline.design_figures import fe_records
 from kirigami.pipeline.request import DesignRequest, staged
 from kirigami.pipeline.figure_files import save_figure
 from kirigami.pipeline.step import records

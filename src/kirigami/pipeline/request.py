@@ -33,8 +33,8 @@ from kirigami.inputs.config import ROOT
 from kirigami.inputs.packaged import TABLES, packaged_config, packaged_table
 from kirigami.inputs.pressure_tables import (PressureError, cell_path_frame, path_table_of, recorded_pressures,
                                              ring_path_frame)
-from kirigami.pipeline.design import (DesignInputs, design_figure_files, design_warnings, load_design_inputs,
-                                      write_design)
+from kirigami.pipeline.design import DesignInputs, design_warnings, load_design_inputs, write_design
+from kirigami.pipeline.design_figures import design_figure_files
 
 KINDS = ("axisymmetric", "path")
 
