@@ -74,8 +74,8 @@ removal:
 inflation:
   frames: 3
   movie_size: [160, 120]
-products:                 # one design of each kind gets its render, inflation and cut files: the rules' wiring
-  designs: [jar, hook, fig1g, squash, calabash]
+products:                 # three designs get their render, inflation and cut files: the rules' wiring, an
+  designs: [jar, hook, squash]   # axisymmetric, a path (ring tables) and a removal design (bulb and neck)
 column:
   designs: [jar]
   row_ranges: {}

@@ -29,7 +29,7 @@ def test_every_rule_of_all_runs_on_the_smoke_config(tmp_path):
     assert len(cells) == len(smoke["cell_grid"]["H_over_L"]) * len(smoke["cell_grid"]["delta1_over_L"])
     assert cells.converged.all(), cells
     for f in ("provenance.json", "figures/fig1_balloons.png", "designs/jar/fe_loop.json",
-              "designs/calabash/cut_pattern.dxf", "figures/squash_inflation.gif"):
+              "designs/squash/cut_pattern.dxf", "figures/squash_inflation.gif"):
         assert (tmp_path / "out" / f).is_file(), f
     assert not (tmp_path / "out" / "designs" / "fig1e" / "cut_pattern.dxf").exists()  # products.designs
     dry = subprocess.run([str(SNAKEMAKE), "-n", "--configfile", "smoke.yaml", "--nocolor"], cwd=tmp_path,
