@@ -192,6 +192,7 @@ def test_default_and_smoke_configs_are_valid(cfg):
     ("plastic:\n  nu: 0.7\n", ["plastic", "nu", "0.5"]),                      # the schema (Snakemake's validate)
     ("designs:\n  hook:\n    n_phi: 16\n", ["designs.hook.n_phi", "allowed: 8"]),  # a cross-field check
     ("cell_grid:\n  H_over_L: [0.5, 0.5004]\n", ["cell_grid.H_over_L[1]", "3 decimals"]),
+    ("products:\n  designs: [jar, vase]\n", ["products.designs", "'vase'", "allowed: all, or names among"]),
 ])
 def test_snakemake_dry_run_refuses_a_bad_config(tmp_path, text, words):
     bad = tmp_path / "bad.yaml"
