@@ -2,7 +2,7 @@ import os
 
 # one BLAS/PARDISO thread per test process, as the workflow gives each job (workflow/rules/common.smk):
 # with `pytest -n 2` on two cores, MKL's default of a thread per core oversubscribes them and its
-# threads spin-wait (a quarter of the suite's CPU time).  Set before numpy loads MKL; inherited by
+# threads spin-wait (a third of the FE tests' CPU time).  Set before numpy loads MKL; inherited by
 # every Snakemake run a test starts.
 for _var in ("MKL_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
