@@ -57,6 +57,8 @@ PRODUCT_DESIGNS = config.get("products", {}).get("designs", "all")
 def with_products(names):
     """``names`` cut to :data:`PRODUCT_DESIGNS` (every one when it is "all"), in their order."""
     return list(names) if PRODUCT_DESIGNS == "all" else [n for n in names if n in PRODUCT_DESIGNS]
+
+
 REMOVAL_DESIGNS = ("squash", "calabash")
 
 

@@ -84,9 +84,10 @@ rule render:
 ALL_TARGETS += expand(f"{OUT}/designs/{{name}}/{{f}}", name=BALLOONS, f=["design.csv", "summary.json", "cut_pattern.svg", "shape.vtp"])
 ALL_TARGETS += [f"{OUT}/figures/fig1_balloons.png"]
 ALL_TARGETS += expand(f"{OUT}/figures/render_{{name}}.png", name=with_products(RENDER_NAMES))
-if PRODUCT_DESIGNS != "all" and set(PRODUCT_DESIGNS) - set(RENDER_NAMES + EXPORT_NAMES + INFLATION_NAMES):
-    raise ValueError(f"products.designs: unknown design(s) {sorted(set(PRODUCT_DESIGNS) - set(RENDER_NAMES + EXPORT_NAMES + INFLATION_NAMES))}; "
-                     f"allowed: all, or names among {sorted(set(RENDER_NAMES + EXPORT_NAMES + INFLATION_NAMES))}")
+_KNOWN = set(RENDER_NAMES + EXPORT_NAMES + INFLATION_NAMES)
+if PRODUCT_DESIGNS != "all" and set(PRODUCT_DESIGNS) - _KNOWN:
+    raise ValueError(f"products.designs: unknown design(s) {sorted(set(PRODUCT_DESIGNS) - _KNOWN)}; "
+                     f"allowed: all, or names among {sorted(_KNOWN)}")
 
 
 rule provenance:

@@ -23,7 +23,7 @@ def convergence_note(row: dict) -> str:
     text = ""
     for kind in ("film", "mesh"):
         a, b = row.get(f"rel_eps_phi_{kind}"), row.get(f"rel_eps_z_{kind}")
-        if a is None or b is None or not (pd.notna(a) and pd.notna(b)):
+        if not (pd.notna(a) and pd.notna(b)):  # None or NaN: no such run
             continue
         text += f"\n{kind} {100 * a:+.1f}/{100 * b:+.1f} %"
         K = row.get(f"bulk_ratio_{kind}")
