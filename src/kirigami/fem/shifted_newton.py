@@ -64,38 +64,36 @@ def upper_triangle(K) -> sp.csr_matrix:
     return U
 
 
-class Cholesky:
+def _diagonal_positions(U: sp.csr_matrix) -> np.ndarray:
+    """Positions of the diagonal entries in ``U.data`` (``U`` the upper triangle, sorted CSR)."""
+    rows = np.repeat(np.arange(U.shape[0]), np.diff(U.indptr))
+    pos = np.flatnonzero(U.indices == rows)
+    if pos.size != U.shape[0]:
+        raise ValueError("the tangent has a structurally zero diagonal entry")
+    return pos
+
+
+class Cholesky(linsolve.DirectSolver):
     """``(K + tau D)^-1 b`` by Cholesky for a sequence of tangents of one sparsity pattern; ``factor`` raises
-    :class:`kirigami.fem.linsolve.NotPositiveDefinite` when ``K + tau D`` is not positive definite."""
+    :class:`kirigami.fem.linsolve.NotPositiveDefinite` when ``K + tau D`` is not positive definite.
+
+    The pattern's bookkeeping and PARDISO's symbolic analysis are
+    :class:`kirigami.fem.linsolve.DirectSolver`'s, in its Cholesky mode (``mtype = 2``, which this class
+    never switches); ``factor`` and ``solve`` stand for its one-call solve.
+    """
 
     def __init__(self, method: str = "auto"):
-        self.method = linsolve.resolve(method)
-        self._pattern = None
-        self._pardiso: linsolve.Pardiso | None = None
+        super().__init__(method)
         self._lu = None
-        self.timing = {"analyse_s": 0.0, "factor_s": 0.0, "triangular_s": 0.0, "factorisations": 0,
-                       "not_positive_definite": 0}
-
-    def _diagonal_positions(self, U: sp.csr_matrix) -> np.ndarray:
-        rows = np.repeat(np.arange(U.shape[0]), np.diff(U.indptr))
-        pos = np.flatnonzero(U.indices == rows)
-        if pos.size != U.shape[0]:
-            raise ValueError("the tangent has a structurally zero diagonal entry")
-        return pos
+        self.timing["not_positive_definite"] = 0
 
     def factor(self, U: sp.csr_matrix, tau: float = 0.0) -> None:
         """Factor ``U + tau diag(|U_ii|)`` (``U`` the upper triangle, sorted; a zero ``U_ii`` takes the largest)."""
-        if self._pattern is None or not (self._pattern[0] is U.indptr or (
-                np.array_equal(self._pattern[0], U.indptr) and np.array_equal(self._pattern[1], U.indices))):
-            self._pattern = (U.indptr, U.indices)
-            self._diag = self._diagonal_positions(U)
+        if not self._same_pattern(U):
+            self._diag = _diagonal_positions(U)
             if self.method == "pardiso":
-                if self._pardiso is not None:
-                    self._pardiso.release()
-                self._pardiso = linsolve.Pardiso(U.indptr, U.indices, linsolve.Pardiso.POSITIVE_DEFINITE)
-                t0 = time.perf_counter()
-                self._pardiso.analyse(U.data)
-                self.timing["analyse_s"] += time.perf_counter() - t0
+                self._analyse(U)
+            self._pattern = (U.indptr, U.indices)
         data = U.data.copy()
         d = np.abs(data[self._diag])
         data[self._diag] += tau * np.where(d > 0, d, max(float(d.max(initial=0.0)), 1.0))
@@ -109,6 +107,8 @@ class Cholesky:
         except linsolve.NotPositiveDefinite:
             self.timing["not_positive_definite"] += 1
             raise
+        else:
+            self.timing["cholesky"] += 1
         finally:
             self.timing["factor_s"] += time.perf_counter() - t0
 
