@@ -243,7 +243,9 @@ cell_3d:                    # on-demand 3D check of the sheet model (issue 18; t
   convergence:              # the convergence points again with one change each:
     layers_film: 4          # film 2 -> 4 layers
     size_factor: 2.8        # in-plane mesh 4 -> 2.8 times the cell's sizes
+    fine_size_factor: 2.0   # a second refinement, 2.8 -> 2.0 (compared with the 2.8 run), at fine_points
   convergence_points: [[2.0, 0.03], [0.5, 0.02], [1.0, 0.10]]   # the film runs (default: every point)
   mesh_points: [[2.0, 0.03], [0.5, 0.02], [1.0, 0.10]]   # the in-plane mesh runs (default convergence_points)
+  fine_points: [[2.0, 0.03]]   # the finer mesh runs (the headline's eps_z moved by 2.4 % from 4 to 2.8)
   bulk_check: [1.0, 0.10]   # a point [H/L, delta1/L] solved again at 2 K, or null
   k_bounds: [0.01, 1000.0]  # k_factor range searched for the 2D model's match of the 3D hoop strain

@@ -25,6 +25,8 @@ BENCHMARKS = {
     "dense_target": ("dense_target", "design time of a 200,000-point target against its 50-point version", "repeats", True),
     "overhead": ("job_overhead", "a workflow job's start and imports outside its work; the workflow parse", "repeats",
                  True),
+    "scheduler": ("scheduler", "Snakemake's own CPU on a toy workflow: its timers as they are against one", "repeats",
+                  True),
     "fe_loop": ("fe_loop", "the FE-true loop's cost per design, collected from results/designs", None, True),
 }
 DEFAULT = [k for k, v in BENCHMARKS.items() if v[3]]

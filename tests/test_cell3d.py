@@ -165,7 +165,8 @@ def test_slit_cell_gradient_and_tangent_match_finite_differences(cfg):
 
 
 def test_check_rows_take_the_stiffest_bulk_modulus_reached_and_draw():
-    """A run short of its K reports the strains at the K it reached; the convergence runs enter relatively."""
+    """A run short of its K reports the strains at the K it reached; the convergence runs enter relatively,
+    the finer mesh against the first refinement, and three meshes give their observed order."""
     from kirigami.checks import cell_3d as check
     from kirigami.plots.cell_3d import convergence_note, plot_cell_3d_check
 
@@ -179,6 +180,13 @@ def test_check_rows_take_the_stiffest_bulk_modulus_reached_and_draw():
     mesh = {**short, "bulk_ratio_reached": 600.0, "reached": {"eps_phi": 1.02 * ramp[2]["eps_phi"], "eps_z": 0.05},
             "stable": False}
     bulk = {**done, "bulk_ratio": 2000.0, "eps_phi": 0.099}
+    # three meshes refined by 2: eps = 0.10 + c h^2 has differences falling by 4, the observed order 2
+    sized = {kind: {**done, "size_factor": h, "eps_phi": 0.09 + 0.01 * h**2, "eps_z": 0.05 - 0.004 * h}
+             for kind, h in (("base", 1.0), ("mesh", 0.5), ("fine", 0.25))}
+    ordered = check.point_row((1.0, 0.1), sized, {"eps_phi": 0.1, "eps_z": 0.05}, {"k_factor": 1.0, "side": ""}, None)
+    assert ordered["order_eps_phi"] == pytest.approx(2.0) and ordered["order_eps_z"] == pytest.approx(1.0)
+    assert ordered["rel_eps_phi_fine"] == pytest.approx((0.090625 - 0.0925) / 0.0925)
+    assert check.observed_order({**sized, "fine": {**sized["fine"], "eps_phi": 0.095}}, "eps_phi", 2.0) is None
     rows = [check.point_row((2.0, 0.03), {"base": done, "film": film, "mesh": mesh, "bulk": bulk}, {"eps_phi": 0.446, "eps_z": 0.08},
                             {"k_factor": 4.2, "side": ""}, 0.428),
             check.point_row((0.5, 0.02), {"base": short}, {"eps_phi": 0.06, "eps_z": 0.37},

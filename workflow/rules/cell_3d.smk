@@ -1,7 +1,8 @@
 # On-demand 3D check of the sheet model (issue 18): `snakemake -c1 check_3d`. Not part of `all`.
 # Runs (results/cell_3d/<kind>_H<H/L>_d<delta1/L>.json): base at every point, the convergence runs
 # (film: cell_3d.convergence.layers_film, mesh: .size_factor) at cell_3d.convergence_points (default: every
-# point; the mesh runs at cell_3d.mesh_points when given), bulk (2 K) at bulk_check.
+# point; the mesh runs at cell_3d.mesh_points when given), fine (.fine_size_factor) at cell_3d.fine_points,
+# bulk (2 K) at bulk_check.
 # The first point's base run also writes its deformed cell as VTU.
 
 C3 = config.get("cell_3d", {"points": [], "convergence": {}, "bulk_check": None})
@@ -9,13 +10,14 @@ C3_TAGS = [kconfig.point_tag(H, d) for H, d in C3["points"]]
 C3_FIELD = C3_TAGS[0] if C3_TAGS else "none"
 C3_RUNS = [f"base_{t}" for t in C3_TAGS]
 C3_CONV = C3.get("convergence_points", C3["points"])
-C3_CONV = {"film": C3_CONV, "mesh": C3.get("mesh_points", C3_CONV)}
-C3_RUNS += [f"{kind}_{kconfig.point_tag(H, d)}" for kind, key in (("film", "layers_film"), ("mesh", "size_factor"))
+C3_CONV = {"film": C3_CONV, "mesh": C3.get("mesh_points", C3_CONV), "fine": C3.get("fine_points", [])}
+C3_RUNS += [f"{kind}_{kconfig.point_tag(H, d)}" for kind, key in (("film", "layers_film"), ("mesh", "size_factor"),
+                                                                  ("fine", "fine_size_factor"))
             if key in C3["convergence"] for H, d in C3_CONV[kind]]
 C3_RUNS += [f"bulk_{kconfig.point_tag(*C3['bulk_check'])}"] if C3["bulk_check"] else []
 
 wildcard_constraints:
-    kind="base|film|mesh|bulk",
+    kind="base|film|mesh|fine|bulk",
 
 
 ruleorder: cell_3d_field > cell_3d_point

@@ -5,11 +5,17 @@ from pathlib import Path
 from snakemake.utils import validate
 from kirigami.inputs import config as kconfig
 from kirigami import plots as kplots
+from kirigami.pipeline.scheduler_timers import coalesce_reevaluation_timers
 
 # the package's checks first (every error, one line each, field and allowed range named),
 # then Snakemake's own validation against the same schema
 kconfig.validate(kconfig.as_plain(config))
 validate(config, schema="../schemas/config.schema.yaml")
+
+# one pending re-evaluation timer in Snakemake's scheduler, not a chain more per finished job (the module's
+# docstring; docs/model.md section 10)
+if os.environ.get("KIRIGAMI_SNAKEMAKE_TIMERS") != "as-is":
+    coalesce_reevaluation_timers()
 
 # one BLAS/PARDISO thread per job: Snakemake's -c spreads the cores over jobs
 for _var in ("MKL_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
@@ -36,7 +42,7 @@ def section(*keys, load_path=False):
 
 
 #: the ``cell_3d`` keys that say which 3D runs to make and how to compare them: no run reads them
-C3_LISTS = ("points", "paper", "convergence_points", "mesh_points", "bulk_check", "k_bounds")
+C3_LISTS = ("points", "paper", "convergence_points", "mesh_points", "fine_points", "bulk_check", "k_bounds")
 
 
 def cell_3d_run_params():

@@ -5,7 +5,8 @@ model's at ``k_factor = 1``, the paper's ``eps_phi`` where it gives one, and the
 ``k_factor`` at which the 2D model's hoop strain equals the 3D one (Brent's method on
 ``log10 k``, each evaluation a 2D cell solve; ``eps_phi`` falls monotonically with ``k``).
 The convergence runs (more film layers, a finer in-plane mesh, twice the bulk modulus)
-enter as relative changes of the strains against the base run.
+enter as relative changes of the strains against the base run; the second, finer mesh
+(``fine``) against the first (``mesh``), with the three meshes' observed order of convergence.
 """
 
 from __future__ import annotations
@@ -24,7 +25,7 @@ STRAINS = ("eps_phi", "eps_z")
 
 
 def run_name(kind: str, H_over_L: float, d1_over_L: float) -> str:
-    """The file stem of a 3D run: ``<kind>_H<H/L>_d<delta1/L>`` (kind ``base``, ``film``, ``mesh``, ``bulk``)."""
+    """The file stem of a 3D run: ``<kind>_H<H/L>_d<delta1/L>`` (kind ``base``, ``film``, ``mesh``, ``fine``, ``bulk``)."""
     return f"{kind}_H{H_over_L:.3f}_d{d1_over_L:.3f}"
 
 
@@ -99,11 +100,29 @@ def _relative(run: dict | None, base: dict, key: str):
     return (a[key] - b[key]) / b[key]
 
 
+def observed_order(runs: dict, key: str, ratio: float) -> float | None:
+    """The observed order ``p`` of the in-plane mesh convergence of one strain from its three meshes
+    (``base``, ``mesh``, ``fine``, each finer by the same size ``ratio`` > 1):
+
+        p = ln((e_base - e_mesh) / (e_mesh - e_fine)) / ln(ratio),
+
+    None without the three converged runs or when the differences change sign (no monotone convergence).
+    """
+    vals = [run_strains(runs.get(kind)).get(key) for kind in ("base", "mesh", "fine")]
+    if any(v is None for v in vals) or not all(runs[k].get("converged") for k in ("base", "mesh", "fine")):
+        return None
+    coarse, fine = vals[0] - vals[1], vals[1] - vals[2]
+    if coarse * fine <= 0:
+        return None
+    return float(np.log(coarse / fine) / np.log(ratio))
+
+
 def point_row(point, runs: dict, two_d: dict, match: dict, paper) -> dict:
     """One line of the table: a point's 3D strains and cost, the 2D ones at ``k = 1``, the paper's, the match.
 
-    ``runs``: the point's 3D records by kind (``base`` and any of ``film``, ``mesh``, ``bulk``).
-    Per run kind the relative changes ``rel_<strain>_<kind>`` at equal ``K``, the ``K / mu`` they
+    ``runs``: the point's 3D records by kind (``base`` and any of ``film``, ``mesh``, ``fine``, ``bulk``).
+    Per run kind the relative changes ``rel_<strain>_<kind>`` at equal ``K`` (``fine`` against ``mesh``,
+    the others against ``base``; ``order_<strain>`` the three meshes' observed order), the ``K / mu`` they
     are taken at (``bulk_ratio_<kind>``: the run's stated ``K``, or the stiffest it reached) and
     whether the run's last state is a stable equilibrium (``stable_<kind>``: its tangent positive
     definite); ``stable`` and ``shifted_iterations`` the base run's.
@@ -121,12 +140,20 @@ def point_row(point, runs: dict, two_d: dict, match: dict, paper) -> dict:
     row["k_factor_match"] = match.get("k_factor")
     row["k_match_side"] = match.get("side", "")
     row["stable"], row["shifted_iterations"] = base.get("stable"), base.get("shifted_iterations")
-    for kind in ("film", "mesh", "bulk"):
+    for kind in ("film", "mesh", "fine", "bulk"):
+        against = runs.get("mesh") if kind == "fine" else base
         for key in STRAINS:
-            row[f"rel_{key}_{kind}"] = _relative(runs.get(kind), base, key)
+            row[f"rel_{key}_{kind}"] = _relative(runs.get(kind), against, key) if against else None
         run = runs.get(kind) or {}
         row[f"bulk_ratio_{kind}"] = run_strains(run).get("bulk_ratio_reached")  # the K of its comparison
         row[f"stable_{kind}"] = run.get("stable")
+    if runs.get("fine") and runs.get("mesh"):
+        ratio = runs["base"]["size_factor"] / runs["mesh"]["size_factor"]
+        if not np.isclose(runs["mesh"]["size_factor"] / runs["fine"]["size_factor"], ratio, rtol=0.05):
+            log.warning("3D meshes %s: not refined by one ratio, no observed order", point)
+        else:
+            for key in STRAINS:
+                row[f"order_{key}"] = observed_order(runs, key, ratio)
     last = (base.get("bulk_path") or base.get("path") or [{}])[-1]
     row["max_abs_dilatation"] = last.get("max_abs_dilatation")
     row["max_lock_fraction"] = last.get("max_lock_fraction")

@@ -590,6 +590,11 @@ properties:
         properties:
           layers_film: {type: integer, minimum: 1, maximum: 16}
           size_factor: {type: number, minimum: 0.25, maximum: 8}
+          fine_size_factor:
+            type: number
+            minimum: 0.25
+            maximum: 8
+            description: a second, finer in-plane mesh (its strains compared with the size_factor run's)
       convergence_points:
         type: array
         items: {$ref: "#/$defs/cell_point"}
@@ -598,6 +603,10 @@ properties:
         type: array
         items: {$ref: "#/$defs/cell_point"}
         description: the points of the in-plane mesh runs (default convergence_points)
+      fine_points:
+        type: array
+        items: {$ref: "#/$defs/cell_point"}
+        description: the points of the finer in-plane mesh runs (convergence.fine_size_factor; default none)
       bulk_check:
         description: the point solved again with twice the bulk modulus, or null for none
         oneOf:

@@ -2,8 +2,9 @@
 table with the 2D model and the paper, its figure, the VTU of the headline cell and its render.
 
 A run is named ``<kind>_H<H/L>_d<delta1/L>`` (:func:`kirigami.checks.cell_3d.run_name`): ``base`` the
-config's resolution, ``film`` and ``mesh`` the convergence runs (``cell_3d.convergence``), ``bulk`` twice
-the bulk modulus (``cell_3d.bulk_check``).
+config's resolution, ``film`` and ``mesh`` the convergence runs (``cell_3d.convergence``), ``fine`` a
+second, finer in-plane mesh (``convergence.fine_size_factor``), ``bulk`` twice the bulk modulus
+(``cell_3d.bulk_check``).
 """
 
 from __future__ import annotations
@@ -28,9 +29,10 @@ log = logging.getLogger("kirigami")
 
 
 def run_variant(section: dict, kind: str):
-    """The :class:`SolidVariant` of a run kind (``base``, ``film``, ``mesh``, ``bulk``)."""
-    changes = {"base": {}, "film": {"n_film": section["convergence"].get("layers_film")},
-               "mesh": {"size_factor": section["convergence"].get("size_factor")},
+    """The :class:`SolidVariant` of a run kind (``base``, ``film``, ``mesh``, ``fine``, ``bulk``)."""
+    conv = section["convergence"]
+    changes = {"base": {}, "film": {"n_film": conv.get("layers_film")}, "mesh": {"size_factor": conv.get("size_factor")},
+               "fine": {"size_factor": conv.get("fine_size_factor")},
                "bulk": {"bulk_ratio": 2.0 * section["bulk_ratio"]}}
     if kind not in changes:
         raise ValueError(f"3D run kind {kind!r}: allowed are {sorted(changes)}")

@@ -18,10 +18,11 @@ SERIES = (("_3d", "3D, bonded (no spring)", "#b2182b"), ("_2d_k1", "2D, k factor
 
 
 def convergence_note(row: dict) -> str:
-    """Lines ``film -0.6/-0.6 %`` (``eps_phi`` / ``eps_z`` against the base at equal ``K``), with the
-    ``K / mu`` of the comparison where it is short of the stated one, for the convergence runs in ``row``."""
+    """Lines ``film -0.6/-0.6 %`` (``eps_phi`` / ``eps_z`` against the base at equal ``K``; ``fine``
+    against ``mesh``), with the ``K / mu`` of the comparison where it is short of the stated one, for the
+    convergence runs in ``row``."""
     text = ""
-    for kind in ("film", "mesh"):
+    for kind in ("film", "mesh", "fine"):
         a, b = row.get(f"rel_eps_phi_{kind}"), row.get(f"rel_eps_z_{kind}")
         if not (pd.notna(a) and pd.notna(b)):  # None or NaN: no such run
             continue
