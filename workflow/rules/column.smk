@@ -113,7 +113,7 @@ rule superposition_figure:
         mem_mb=500,
         runtime=5,
     script:
-        "../scripts/column.py"
+        "../scripts/column_figures.py"
 
 
 if COLUMN_DESIGNS:

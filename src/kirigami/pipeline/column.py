@@ -1,8 +1,9 @@
-"""The column stage (DESIGN.md section 8): the column check of a design, its summary.json, the superposition figure.
+"""The column stage (DESIGN.md section 8): the column check of a design and its summary.json.
 
-Rules ``column_check`` (``column_check.csv``/``.json``, ``column.vtu``, ``column_profile.vtu`` of a design),
-``design_summary`` (a design's ``summary.json``, with the check's distances when it has one) and
-``superposition_figure``.  Every file is written atomically.
+Rules ``column_check`` (``column_check.csv``/``.json``, ``column.vtu``, ``column_profile.vtu`` of a design) and
+``design_summary`` (a design's ``summary.json``, with the check's distances when it has one); the
+superposition figure drawn from them is :mod:`kirigami.pipeline.column_figures`'s (these jobs load no
+plotting library).  Every file is written atomically.
 """
 
 from __future__ import annotations
@@ -11,16 +12,11 @@ import json
 from pathlib import Path
 
 import meshio
-import pandas as pd
 
 from kirigami.checks.column import ColumnSettings, check_design, summary_with_check
 from kirigami.checks.path import path_summary
 from kirigami.fem.vtu import write_sheet_vtu
 from kirigami.files import atomic_path, write_csv, write_json
-from kirigami.inputs.targets import profile_points
-from kirigami.pipeline.figure_files import save_figure
-from kirigami.pipeline.step import records
-from kirigami.plots.column import plot_superposition
 
 
 def write_polyline_vtu(mesh: meshio.Mesh, path) -> None:
@@ -60,12 +56,3 @@ def design_summary(smk) -> None:
     if smk.input.get("path_check"):  # a path design's ring-column check (issue 19)
         out.update(path_summary(json.loads(Path(smk.input.path_check[0]).read_text())))
     write_json(smk.output[0], out)
-
-
-def superposition_figure(smk) -> None:
-    """Superposition against the column FE, one column of panels per checked design."""
-    frames = [pd.read_csv(p) for p in smk.input.csvs]
-    targets = [profile_points(p) for p in smk.input.targets]
-    loops = list(zip([pd.read_csv(p) for p in smk.input.fe_csvs], records(smk.input.fe_jsons))) or None
-    fig = plot_superposition(smk.params.names, frames, records(smk.input.jsons), targets, loops)
-    save_figure(fig, smk.output.png, smk.output.pdf)
