@@ -185,8 +185,17 @@ def test_check_rows_take_the_stiffest_bulk_modulus_reached_and_draw():
              for kind, h in (("base", 1.0), ("mesh", 0.5), ("fine", 0.25))}
     ordered = check.point_row((1.0, 0.1), sized, {"eps_phi": 0.1, "eps_z": 0.05}, {"k_factor": 1.0, "side": ""}, None)
     assert ordered["order_eps_phi"] == pytest.approx(2.0) and ordered["order_eps_z"] == pytest.approx(1.0)
+    assert ordered["eps_phi_3d_hlim"] == pytest.approx(0.09) and ordered["eps_z_3d_hlim"] == pytest.approx(0.05)
     assert ordered["rel_eps_phi_fine"] == pytest.approx((0.090625 - 0.0925) / 0.0925)
-    assert check.observed_order({**sized, "fine": {**sized["fine"], "eps_phi": 0.095}}, "eps_phi", 2.0) is None
+    assert check.mesh_limit({**sized, "fine": {**sized["fine"], "eps_phi": 0.095}}, "eps_phi", 2.0) == {}
+    # a finest mesh short of K: the coarser ones at its K from their ramps, eps_phi = 0.08 + 0.01 h^2 + 0.6 K^-1/2
+    def ramp_of(h):
+        return [{"bulk_ratio": K, "eps_phi": 0.08 + 0.01 * h**2 + 0.6 * K**-0.5} for K in (100.0, 300.0, 600.0, 1000.0)]
+    at_600 = 0.08 + 0.6 * 600**-0.5
+    short_fine = {"base": {**done, "bulk_path": ramp_of(1.0)}, "mesh": {**done, "bulk_path": ramp_of(0.5)},
+                  "fine": {**short, "bulk_ratio_reached": 600.0, "reached": {"eps_phi": at_600 + 0.01 / 16}}}
+    limit = check.mesh_limit(short_fine, "eps_phi", 2.0)
+    assert limit["bulk_ratio"] == 600.0 and limit["order"] == pytest.approx(2.0) and limit["limit"] == pytest.approx(at_600)
     rows = [check.point_row((2.0, 0.03), {"base": done, "film": film, "mesh": mesh, "bulk": bulk}, {"eps_phi": 0.446, "eps_z": 0.08},
                             {"k_factor": 4.2, "side": ""}, 0.428),
             check.point_row((0.5, 0.02), {"base": short}, {"eps_phi": 0.06, "eps_z": 0.37},

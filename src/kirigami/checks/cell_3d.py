@@ -85,36 +85,49 @@ def bulk_extrapolation(run: dict, key: str, above: float = 250.0) -> float | Non
     return float(np.linalg.lstsq(A, eps, rcond=None)[0][0])
 
 
-def _relative(run: dict | None, base: dict, key: str):
-    """``(run - base) / base`` of one strain at equal ``K``, or None: a run short of its ``K`` against the
-    base's bulk-ramp state interpolated in ``ln K`` at the ``K`` the run reached (None if the base has none)."""
-    a, b = run_strains(run), run_strains(base)
-    if key not in a or key not in b:
+def strain_at(run: dict | None, key: str, K: float) -> float | None:
+    """A run's strain at ``K / mu = K``: its last state's when it reached that ``K``, else its bulk-ramp
+    states' interpolated in ``ln K`` (None without a state on both sides of ``K``)."""
+    got = run_strains(run)
+    if key not in got:
         return None
-    if not run.get("converged") and a["bulk_ratio_reached"] != b["bulk_ratio_reached"]:
-        path = [st for st in base.get("bulk_path") or [] if st.get(key) is not None]
-        K = np.log([st["bulk_ratio"] for st in path])
-        if not path or not K[0] <= np.log(a["bulk_ratio_reached"]) <= K[-1]:
-            return None
-        b = {key: float(np.interp(np.log(a["bulk_ratio_reached"]), K, [st[key] for st in path]))}
-    return (a[key] - b[key]) / b[key]
+    if np.isclose(got["bulk_ratio_reached"], K, rtol=1e-9):
+        return got[key]
+    path = [st for st in run.get("bulk_path") or [] if st.get(key) is not None]
+    lnK = np.log([st["bulk_ratio"] for st in path])
+    if not path or not lnK[0] <= np.log(K) <= lnK[-1]:
+        return None
+    return float(np.interp(np.log(K), lnK, [st[key] for st in path]))
 
 
-def observed_order(runs: dict, key: str, ratio: float) -> float | None:
-    """The observed order ``p`` of the in-plane mesh convergence of one strain from its three meshes
-    (``base``, ``mesh``, ``fine``, each finer by the same size ``ratio`` > 1):
+def _relative(run: dict | None, base: dict, key: str, equal_K: bool = True):
+    """``(run - base) / base`` of one strain at equal ``K``, the ``K`` the run reached (:func:`strain_at`), or
+    None; with ``equal_K`` false the two runs' last states (the ``2 K`` run against the base)."""
+    a = run_strains(run)
+    if key not in a:
+        return None
+    b = strain_at(base, key, a["bulk_ratio_reached"]) if equal_K else run_strains(base).get(key)
+    return None if b is None else (a[key] - b) / b
 
-        p = ln((e_base - e_mesh) / (e_mesh - e_fine)) / ln(ratio),
 
-    None without the three converged runs or when the differences change sign (no monotone convergence).
+def mesh_limit(runs: dict, key: str, ratio: float) -> dict:
+    """The three in-plane meshes of a point (``base``, ``mesh``, ``fine``, each finer by the size ``ratio``)
+    at the ``K`` the finest reached: the observed order of convergence ``p`` and the strain's limit
+    ``e_h->0`` by Richardson's extrapolation,
+
+        p = ln((e_base - e_mesh) / (e_mesh - e_fine)) / ln(ratio),   e_h->0 = e_fine + (e_fine - e_mesh) / (ratio^p - 1),
+
+    ``{}`` without the three runs or when the differences change sign (no monotone convergence).
     """
-    vals = [run_strains(runs.get(kind)).get(key) for kind in ("base", "mesh", "fine")]
-    if any(v is None for v in vals) or not all(runs[k].get("converged") for k in ("base", "mesh", "fine")):
-        return None
+    K = run_strains(runs.get("fine")).get("bulk_ratio_reached")
+    vals = [strain_at(runs.get(kind), key, K) for kind in ("base", "mesh", "fine")] if K else [None]
+    if any(v is None for v in vals):
+        return {}
     coarse, fine = vals[0] - vals[1], vals[1] - vals[2]
     if coarse * fine <= 0:
-        return None
-    return float(np.log(coarse / fine) / np.log(ratio))
+        return {}
+    p = float(np.log(coarse / fine) / np.log(ratio))
+    return {"order": p, "limit": vals[2] - fine / (ratio**p - 1.0), "bulk_ratio": K}
 
 
 def point_row(point, runs: dict, two_d: dict, match: dict, paper) -> dict:
@@ -122,7 +135,8 @@ def point_row(point, runs: dict, two_d: dict, match: dict, paper) -> dict:
 
     ``runs``: the point's 3D records by kind (``base`` and any of ``film``, ``mesh``, ``fine``, ``bulk``).
     Per run kind the relative changes ``rel_<strain>_<kind>`` at equal ``K`` (``fine`` against ``mesh``,
-    the others against ``base``; ``order_<strain>`` the three meshes' observed order), the ``K / mu`` they
+    the others against ``base``; ``order_<strain>`` and ``<strain>_3d_hlim`` the three meshes' observed order
+    and Richardson limit at the finest mesh's ``K``, :func:`mesh_limit`), the ``K / mu`` they
     are taken at (``bulk_ratio_<kind>``: the run's stated ``K``, or the stiffest it reached) and
     whether the run's last state is a stable equilibrium (``stable_<kind>``: its tangent positive
     definite); ``stable`` and ``shifted_iterations`` the base run's.
@@ -143,7 +157,7 @@ def point_row(point, runs: dict, two_d: dict, match: dict, paper) -> dict:
     for kind in ("film", "mesh", "fine", "bulk"):
         against = runs.get("mesh") if kind == "fine" else base
         for key in STRAINS:
-            row[f"rel_{key}_{kind}"] = _relative(runs.get(kind), against, key) if against else None
+            row[f"rel_{key}_{kind}"] = _relative(runs.get(kind), against, key, kind != "bulk") if against else None
         run = runs.get(kind) or {}
         row[f"bulk_ratio_{kind}"] = run_strains(run).get("bulk_ratio_reached")  # the K of its comparison
         row[f"stable_{kind}"] = run.get("stable")
@@ -153,7 +167,8 @@ def point_row(point, runs: dict, two_d: dict, match: dict, paper) -> dict:
             log.warning("3D meshes %s: not refined by one ratio, no observed order", point)
         else:
             for key in STRAINS:
-                row[f"order_{key}"] = observed_order(runs, key, ratio)
+                limit = mesh_limit(runs, key, ratio)
+                row[f"order_{key}"], row[f"{key}_3d_hlim"] = limit.get("order"), limit.get("limit")
     last = (base.get("bulk_path") or base.get("path") or [{}])[-1]
     row["max_abs_dilatation"] = last.get("max_abs_dilatation")
     row["max_lock_fraction"] = last.get("max_lock_fraction")
