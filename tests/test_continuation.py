@@ -107,6 +107,26 @@ def test_continuation_snaps_through_the_lost_well_to_the_stable_state(method):
     assert all(st["load"] > fold for st in out.steps if st["shifted"])  # no shift while the left well exists
 
 
+@pytest.mark.parametrize("method", METHODS)
+def test_a_ramp_that_would_end_at_the_fold_snaps_through_with_one_long_solve(method):
+    """Newton steps of 4 iterations cannot leave the fold at ``a t = 2 / (3 sqrt 3)``: the ramp ends there,
+    unconverged.  With ``descent_iterations`` it tries one long solve from its last state, which reaches
+    the right well (a descent step), and the ramp goes on to ``x^3 - x = 1``, stable, as with long steps."""
+    s = NewtonSettings(rtol=1e-10, max_iter=4, linear_solver=method)
+    short = continuation(DoubleWell(a=1.0), np.array([-1.0, 0.0]), s, ContinuationSettings(first_step=1 / 16))
+    fold = 2 / (3 * np.sqrt(3))
+    assert not short.converged and short.load == pytest.approx(fold, abs=1e-3) and short.descents == 0
+    out = continuation(DoubleWell(a=1.0), np.array([-1.0, 0.0]), s,
+                       ContinuationSettings(first_step=1 / 16, descent_iterations=40))
+    x = out.z[0]
+    assert out.converged and out.stable and out.descents == 1 and x**3 - x == pytest.approx(1.0, abs=1e-8)
+    (jump,) = [st for st in out.steps if st.get("descent")]
+    assert jump["load"] == pytest.approx(short.load + 1 / 16) and jump["iterations"] > 4
+    assert [st["load"] for st in out.steps if st["load"] < fold] == [st["load"] for st in short.steps]  # same path before
+    with pytest.raises(ValueError, match="descent_iterations"):
+        ContinuationSettings(descent_iterations=-1)
+
+
 def test_shift_settings_are_checked():
     with pytest.raises(ValueError, match="first_shift"):
         ShiftSettings(first_shift=0.0)

@@ -19,7 +19,14 @@ is spent far short of ``t = 1``.  Here each step ``t_n -> t_n + dt``
   the predictor error is ``O(dt^2)``), with no growth on the step after a failure;
 * on a failure halves ``dt`` and retries from the same state.  Only ``max_failures``
   *consecutive* failures, or ``dt < min_step``, end the ramp (``converged = False`` at
-  the last ``t`` reached).
+  the last ``t`` reached);
+* except that, with ``descent_iterations > 0``, a ramp about to end so tries (at most
+  ``max_descents`` times) one long solve from its last state to ``t + first_step`` with that
+  many iterations: where the followed equilibrium has lost its stability or met a fold, the
+  shifted Newton's energy descent needs many steps to reach the stable state past it (a
+  snap-through), more than a step of the ramp is allowed, and just past the fold its residual
+  is too small to lead it anywhere fast.  When it converges the ramp goes on
+  from there (``first_step`` again, no secant across the jump); its step is marked ``descent``.
 
 The result counts the iterations that needed a shift and says whether the tangent of the
 last converged state is positive definite (``stable``: a stable equilibrium).
@@ -50,6 +57,8 @@ class ContinuationSettings:
     target_iterations: int = 5
     max_failures: int = 8
     shift: ShiftSettings = field(default_factory=ShiftSettings)
+    descent_iterations: int = 0
+    max_descents: int = 1
 
     def __post_init__(self) -> None:
         if not 0 < self.min_step <= self.first_step <= self.max_step <= 1:
@@ -57,15 +66,19 @@ class ContinuationSettings:
                              f"<= max_step {self.max_step} <= 1 is required")
         if self.grow < 1 or self.target_iterations < 1 or self.max_failures < 1:
             raise ValueError("continuation: grow >= 1, target_iterations >= 1 and max_failures >= 1 are required")
+        if self.descent_iterations < 0 or self.max_descents < 0:
+            raise ValueError("continuation: descent_iterations >= 0 and max_descents >= 0 are required")
 
 
 @dataclass
 class ContinuationResult(PathResult):
     """A :class:`kirigami.fem.newton.PathResult` with the Newton iterations that needed a shift and
-    whether the tangent of the last converged state (``z0`` if none) is positive definite."""
+    whether the tangent of the last converged state (``z0`` if none) is positive definite; the long
+    solves past a lost equilibrium that converged (``descents``)."""
 
     shifted_iterations: int = 0
     stable: bool | None = None
+    descents: int = 0
 
 
 def predictor(problem, history: list, target: float) -> np.ndarray:
@@ -85,18 +98,21 @@ def continuation(problem, z0: np.ndarray, s: NewtonSettings, c: ContinuationSett
 
     Returns a :class:`ContinuationResult`: ``load`` the last ``t`` reached, ``steps`` the
     converged states (``load``, ``iterations``, ``shifted``, ``residual`` and ``describe(z)``),
-    ``cutbacks`` the failed steps in all, ``shifted_iterations``, ``stable``.
+    ``cutbacks`` the failed steps in all, ``shifted_iterations``, ``stable``, ``descents``.
     """
     out = ContinuationResult(z=z0.copy(), converged=False, load=0.0)
     solver = ShiftedSolver(s.linear_solver, c.shift)
-    history, dt, failures = [(0.0, z0.copy())], c.first_step, 0
+    history, dt, failures, descent = [(0.0, z0.copy())], c.first_step, 0, False
     while history[-1][0] < 1.0 - 1e-12:
         t, z = history[-1]
-        target = min(1.0, t + dt)
+        target = min(1.0, t + (c.first_step if descent else dt))
         step_settings = s if target >= 1.0 else replace(s, rtol=max(s.rtol, s.path_rtol))
+        if descent:
+            step_settings = replace(step_settings, max_iter=c.descent_iterations)
+            log.info("continuation: a long solve (%d iterations) from t %.4f to %.4f", c.descent_iterations, t, target)
         solver.start_step()
-        ok, z_new, its, res, reason = newton(problem, predictor(problem, history, target), target, step_settings,
-                                             out.timing, solver)
+        start = z if descent else predictor(problem, history, target)
+        ok, z_new, its, res, reason = newton(problem, start, target, step_settings, out.timing, solver)
         shifted = solver.shifted
         out.iterations += its
         out.shifted_iterations += shifted
@@ -105,13 +121,19 @@ def continuation(problem, z0: np.ndarray, s: NewtonSettings, c: ContinuationSett
             failures += 1
             dt *= 0.5
             log.info("continuation t %.4f failed (%s); increment %.3g", target, reason, dt)
-            if dt < c.min_step or failures > c.max_failures:
+            if dt < c.min_step or failures > c.max_failures or descent:
+                descent = not descent and c.descent_iterations > 0 and out.descents < c.max_descents
+                if descent:
+                    continue
                 out.reason = f"{reason} at t {target:.4f} after {failures} consecutive failures"
                 break
             continue
-        history = [history[-1], (target, z_new)]
+        history = [(target, z_new)] if descent else [history[-1], (target, z_new)]
         step = {"load": target, "iterations": its, "shifted": shifted, "residual": res,
-                **(describe(z_new) if describe else {})}
+                **({"descent": True} if descent else {}), **(describe(z_new) if describe else {})}
+        if descent:
+            out.descents += 1
+            dt, failures, descent = c.first_step, 0, False
         out.steps.append(step)
         log.info("continuation t %.4f converged in %d iterations (%d shifted), |r| = %.2e %s", target, its, shifted,
                  res, " ".join(f"{k}={v:.5g}" for k, v in step.items()

@@ -42,7 +42,8 @@ from kirigami.models.sheet import SheetProblem
 log = logging.getLogger("kirigami")
 
 # the bulk-modulus ramp in t = ln(K/K0) / ln(K1/K0): first step 1/16, aiming at 5 Newton iterations a step
-BULK_RAMP = ContinuationSettings(first_step=1.0 / 16.0, max_step=0.25, grow=1.5, target_iterations=5, max_failures=8)
+BULK_RAMP = ContinuationSettings(first_step=1.0 / 16.0, max_step=0.25, grow=1.5, target_iterations=5, max_failures=8,
+                                 descent_iterations=40, max_descents=2)
 
 
 @dataclass(frozen=True)
@@ -233,7 +234,8 @@ def solve_cell_3d(cfg: dict, H_over_L: float, d1_over_L: float, variant: SolidVa
     secant predictor, the shifted Newton of :mod:`kirigami.fem.shifted_newton` and ``BULK_RAMP``'s
     step control, the record's ``bulk_path``); the strains are those at ``K``, ``shifted_iterations``
     the ramp's Newton iterations that needed a shift, ``stable`` whether the tangent at the last
-    ``K`` converged is positive definite.  With the stated ``K`` from
+    ``K`` converged is positive definite, ``descents`` the long solves past a lost equilibrium that
+    converged (up to two of 40 iterations, where the ramp's steps of 12 would have ended it).  With the stated ``K`` from
     the start, Newton crawls: the slit's bonded elastomer is pulled into a large
     hydrostatic tension whose geometric stiffness makes the tangent nearly singular.
     ``solver``: keys of the config's ``solver`` section replaced for this solve.
@@ -263,9 +265,10 @@ def solve_cell_3d(cfg: dict, H_over_L: float, d1_over_L: float, variant: SolidVa
             "converged": ramp.converged, "reason": ramp.reason, "bulk_ramp_reached": ramp.load,
             "newton_iterations": record["newton_iterations"] + ramp.iterations,
             "cutbacks": record["cutbacks"] + ramp.cutbacks, "solve_s": record["solve_s"] + time.perf_counter() - t1,
-            "shifted_iterations": ramp.shifted_iterations, "stable": ramp.stable,
+            "shifted_iterations": ramp.shifted_iterations, "stable": ramp.stable, "descents": ramp.descents,
             "bulk_path": [{"bulk_ratio": start.bulk_ratio * (variant.bulk_ratio / start.bulk_ratio) ** st["load"],
-                           "iterations": st["iterations"], "shifted": st["shifted"], **{k: st[k] for k in keys}}
+                           "iterations": st["iterations"], "shifted": st["shifted"],
+                           **({"descent": True} if st.get("descent") else {}), **{k: st[k] for k in keys}}
                           for st in ramp.steps],
         })
         reached = ramp.steps[-1] if ramp.steps else {"load": 0.0, **record["path"][-1]}
