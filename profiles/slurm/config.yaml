@@ -28,7 +28,7 @@ set-resources:
   cell_point: {mem_mb: 1800}
   cell_field: {mem_mb: 1800}
   cell_table: {mem_mb: 1200}
-  fig2a: {mem_mb: 1200}
+  fig2a: {mem_mb: 1300}
   geometry_figure: {mem_mb: 1300}
   design_summary: {mem_mb: 1200}
   superposition_figure: {mem_mb: 1300}
