@@ -13,13 +13,13 @@ import sys
 import tempfile
 from pathlib import Path
 
+from kirigami.pipeline.scheduler_timers import SWITCH
+
 from .common import paired_ratios, record, summary
 
 SNAKEFILE = """
-import os
-from kirigami.pipeline.scheduler_timers import coalesce_reevaluation_timers
-if os.environ.get("KIRIGAMI_SNAKEMAKE_TIMERS") != "as-is":
-    coalesce_reevaluation_timers()
+from kirigami.pipeline.scheduler_timers import coalesce_unless_disabled
+coalesce_unless_disabled()
 rule all:
     input: expand("out/c{{c}}_{last}.txt", c=range({chains}))
 rule step:
@@ -46,7 +46,7 @@ def run(folder: Path, timers: str) -> tuple[float, float]:
     for stale in ("out", ".snakemake"):
         subprocess.run(["rm", "-rf", str(folder / stale)], check=True)
     done = subprocess.run([sys.executable, "wrapper.py", "-c2", "-q"], cwd=folder, capture_output=True, text=True,
-                          env={**os.environ, "KIRIGAMI_SNAKEMAKE_TIMERS": timers}, check=True)
+                          env={**os.environ, SWITCH: timers}, check=True)
     line = [ln for ln in done.stderr.splitlines() if ln.startswith("SELF ")][-1]
     cpu, wall = map(float, line.split()[1:])
     return cpu, wall

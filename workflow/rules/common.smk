@@ -5,7 +5,7 @@ from pathlib import Path
 from snakemake.utils import validate
 from kirigami.inputs import config as kconfig
 from kirigami import plots as kplots
-from kirigami.pipeline.scheduler_timers import coalesce_reevaluation_timers
+from kirigami.pipeline.scheduler_timers import coalesce_unless_disabled
 
 # the package's checks first (every error, one line each, field and allowed range named),
 # then Snakemake's own validation against the same schema
@@ -14,8 +14,7 @@ validate(config, schema="../schemas/config.schema.yaml")
 
 # one pending re-evaluation timer in Snakemake's scheduler, not a chain more per finished job (the module's
 # docstring; docs/model.md section 10)
-if os.environ.get("KIRIGAMI_SNAKEMAKE_TIMERS") != "as-is":
-    coalesce_reevaluation_timers()
+coalesce_unless_disabled()
 
 # one BLAS/PARDISO thread per job: Snakemake's -c spreads the cores over jobs
 for _var in ("MKL_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):

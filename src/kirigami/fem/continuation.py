@@ -121,9 +121,9 @@ def continuation(problem, z0: np.ndarray, s: NewtonSettings, c: ContinuationSett
             failures += 1
             dt *= 0.5
             log.info("continuation t %.4f failed (%s); increment %.3g", target, reason, dt)
-            if dt < c.min_step or failures > c.max_failures or descent:
-                descent = not descent and c.descent_iterations > 0 and out.descents < c.max_descents
-                if descent:
+            if descent or dt < c.min_step or failures > c.max_failures:
+                if not descent and c.descent_iterations > 0 and out.descents < c.max_descents:
+                    descent = True  # the ramp would end: one long solve first
                     continue
                 out.reason = f"{reason} at t {target:.4f} after {failures} consecutive failures"
                 break

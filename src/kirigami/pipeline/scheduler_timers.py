@@ -11,11 +11,14 @@ cores there (docs/model.md section 10).
 :func:`coalesce_reevaluation_timers` replaces the method by one that arms a timer only when
 none is pending.  A pending timer fires no later than the one it stands for would have, so no
 wake-up is lost: the loop still re-evaluates within one window of every pass, as before.
+:func:`coalesce_unless_disabled` is what a Snakefile calls: the patch, unless the environment
+variable :data:`SWITCH` is ``as-is`` (for comparisons).
 """
 
 from __future__ import annotations
 
 import logging
+import os
 import threading
 
 from snakemake.scheduling.job_scheduler import JobScheduler
@@ -23,6 +26,8 @@ from snakemake.scheduling.job_scheduler import JobScheduler
 log = logging.getLogger("kirigami")
 
 _PATCHED = "_kirigami_one_timer"
+#: the environment variable that, set to ``as-is``, leaves Snakemake's timers as they are
+SWITCH = "KIRIGAMI_SNAKEMAKE_TIMERS"
 
 
 def _one_pending_timer(self, delay) -> None:
@@ -64,3 +69,8 @@ def coalesce_reevaluation_timers(scheduler_class=JobScheduler) -> bool:
     scheduler_class._schedule_reevalutation = _one_pending_timer
     setattr(scheduler_class, _PATCHED, True)
     return True
+
+
+def coalesce_unless_disabled() -> bool:
+    """:func:`coalesce_reevaluation_timers` on Snakemake's scheduler unless :data:`SWITCH` is ``as-is``."""
+    return os.environ.get(SWITCH) != "as-is" and coalesce_reevaluation_timers()
