@@ -18,13 +18,28 @@ this project's meshes are in the README and ``benchmarks/``.
 from __future__ import annotations
 
 import ctypes
+import glob
+import os
+import sys
 import time
 
 import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+
+def _name_mkl_for_pypardiso() -> None:
+    """Point pypardiso at ``sys.prefix/lib/libmkl_rt.so*`` (where pip's ``mkl`` wheel puts it) unless
+    ``PYPARDISO_MKL_RT`` is set: on import it otherwise runs ``ctypes.util.find_library`` (``ldconfig``) and a
+    recursive glob of all of ``sys.prefix``, about 0.25 s of every FE job's start."""
+    if "PYPARDISO_MKL_RT" not in os.environ:
+        found = sorted(glob.glob(os.path.join(sys.prefix, "lib", "libmkl_rt.so*")), key=len)
+        if found:
+            os.environ["PYPARDISO_MKL_RT"] = found[0]
+
+
 try:  # pragma: no cover - depends on the platform
+    _name_mkl_for_pypardiso()
     import pypardiso
 
     HAVE_PARDISO = True

@@ -9,10 +9,13 @@ is ``"plastic"``.  Nodes on ``x = 0`` and ``x = W`` match after a shift by
 periodic constraint can pair them node by node.
 
 Element size: ``size_slit`` inside the slits and on their edges,
-``size_hinge`` in the neck of every ligament (the strip from a slit tip to the
-neighbouring slit, as wide as the slit), each growing linearly with slope
-``grading`` (default ``GRADING``) to ``size_panel`` in the panels (and in the
-``removed`` rectangles, away from slits).
+``size_hinge`` in the neck of every ligament (within ``b/2`` of its axis, the
+segment from a slit tip's apex straight to the neighbouring slit), each growing
+linearly with slope ``grading`` (default ``GRADING``) to ``size_panel`` in the
+panels (and in the ``removed`` rectangles, away from slits).  Both are gmsh
+``Distance`` fields (to the slit edges, to the neck axes: free curves of the
+model, meshed in 1D but in no surface) under a ``Threshold``, so the size costs
+gmsh one nearest-point search per query however many hinges the sheet has.
 """
 
 from __future__ import annotations
@@ -105,13 +108,14 @@ def mesh_sheet(
         void = {tag for piece in children[1:] for _, tag in piece} & inside
         slit_faces = {tag for piece in children[1 : 1 + len(slots)] for _, tag in piece} & inside
         occ.remove([(2, tag) for _, tag in occ.getEntities(2) if tag not in inside], recursive=True)
+        necks = _add_neck_axes(occ, _neck_axes(slits))
         occ.synchronize()
-        edges = _set_periodic(W, Ht, periodic_y)
+        edges = _set_periodic(W, Ht, periodic_y, exclude=set(necks[1]))
         slit_curves = sorted(
             {abs(c) for _, c in gmsh.model.getBoundary([(2, s) for s in sorted(slit_faces)], oriented=False)}
             - edges
         )
-        _set_sizes(sorted(slit_faces), slit_curves, _hinge_boxes(slits), *sizes)
+        _set_sizes(sorted(slit_faces), slit_curves, necks, slits[0].b / 2, *sizes)
         gmsh.model.addPhysicalGroup(2, sorted(inside - void), name="plastic")
         gmsh.model.addPhysicalGroup(2, sorted(void), name="void")
         gmsh.model.mesh.generate(2)
@@ -197,16 +201,17 @@ def _periodic_images(rects, W: float, Ht: float, periodic_y: bool) -> list[tuple
     return out
 
 
-def _set_periodic(W: float, Ht: float, periodic_y: bool) -> set[int]:
+def _set_periodic(W: float, Ht: float, periodic_y: bool, exclude: set[int] = frozenset()) -> set[int]:
     """Pair each boundary curve on ``x = W`` (``y = H``) with its translate on ``x = 0`` (``y = 0``).
 
-    Returns the tags of all curves on the domain's edges.
+    Returns the tags of all curves on the domain's edges; the curves ``exclude`` (the free neck axes)
+    are never edges.
     """
     eps = 1e-6 * max(W, Ht)
 
     def on_line(x0, y0, x1, y1):
         box = (x0 - eps, y0 - eps, -eps, x1 + eps, y1 + eps, eps)
-        return [tag for _, tag in gmsh.model.getEntitiesInBoundingBox(*box, dim=1)]
+        return [tag for _, tag in gmsh.model.getEntitiesInBoundingBox(*box, dim=1) if tag not in exclude]
 
     pairs = [
         ((W, 0.0), on_line(0, 0, 0, Ht), on_line(W, 0, W, Ht)),
@@ -230,24 +235,38 @@ def _set_periodic(W: float, Ht: float, periodic_y: bool) -> set[int]:
     return edges
 
 
-def _hinge_boxes(slits: list[Slit]) -> list[tuple[float, float, float, float]]:
-    """Bounding boxes of the ligament necks: from each slit tip straight to the nearest other slit."""
+def _neck_axes(slits: list[Slit]) -> list[tuple[float, float, float, float]]:
+    """The ligament necks' axes ``(x0, y0, x1, y1)``: the points ``b/2`` in from both ends of the neck (from a
+    slit tip's apex straight on to the nearest other slit), so the axis's ``b/2`` neighbourhood spans the
+    neck end to end; a neck no longer than ``b`` has its middle point as axis (``x0, y0 = x1, y1``)."""
     P0 = np.array([[s.x0, s.y0] for s in slits])
     P1 = np.array([[s.x1, s.y1] for s in slits])
     r = slits[0].b / 2
-    boxes = []
+    axes = []
     for k in range(len(slits)):
         d = (P1[k] - P0[k]) / np.linalg.norm(P1[k] - P0[k])
-        n = np.array([-d[1], d[0]])
         for tip, sign in ((P1[k], 1.0), (P0[k], -1.0)):
             apex = tip + sign * r * d
             gap = _distance_to_segments(apex, P0, P1) - r
             gap[k] = np.inf
             delta = gap.min()
-            far = apex + sign * delta * d
-            corners = np.array([apex + r * n, apex - r * n, far + r * n, far - r * n])
-            boxes.append((*corners.min(axis=0), *corners.max(axis=0)))
-    return boxes
+            a = apex + sign * min(r, delta / 2) * d
+            e = apex + sign * max(delta - r, delta / 2) * d
+            axes.append((*a, *e))
+    return axes
+
+
+def _add_neck_axes(occ, axes) -> tuple[list[int], list[int]]:
+    """The neck axes as free model entities (in no surface): ``(points, curves)``, a point for a neck whose
+    axis is its middle point."""
+    points, curves = [], []
+    for x0, y0, x1, y1 in axes:
+        a = occ.addPoint(x0, y0, 0.0)
+        if np.hypot(x1 - x0, y1 - y0) > 1e-9:
+            curves.append(occ.addLine(a, occ.addPoint(x1, y1, 0.0)))
+        else:
+            points.append(a)
+    return points, curves
 
 
 def _distance_to_segments(q: np.ndarray, P0: np.ndarray, P1: np.ndarray) -> np.ndarray:
@@ -256,9 +275,11 @@ def _distance_to_segments(q: np.ndarray, P0: np.ndarray, P1: np.ndarray) -> np.n
     return np.linalg.norm(q - (P0 + s[:, None] * seg), axis=1)
 
 
-def _set_sizes(slit_faces, slit_curves, hinge_boxes, size_slit, size_panel, size_hinge, grading) -> None:
-    """Background size: min of ``size_slit`` in the slits, a distance threshold on their edges, and
-    one box per hinge neck."""
+def _set_sizes(slit_faces, slit_curves, necks, neck_radius, size_slit, size_panel, size_hinge, grading) -> None:
+    """Background size: the min of ``size_slit`` in the slits, a distance threshold on their edges
+    (``size_slit`` on them, ``+ grading`` per mm off), and one on the neck axes ``necks = (points,
+    curves)`` (``size_hinge`` within ``neck_radius``, ``+ grading`` per mm beyond), all capped at
+    ``size_panel``."""
     field = gmsh.model.mesh.field
 
     def add(kind, **values):
@@ -267,17 +288,21 @@ def _set_sizes(slit_faces, slit_curves, hinge_boxes, size_slit, size_panel, size
             (field.setNumbers if isinstance(value, list) else field.setNumber)(tag, name, value)
         return tag
 
-    longest = max(gmsh.model.occ.getMass(1, c) for c in slit_curves)
-    ramp = max(size_panel - size_slit, 0.0) / grading
-    dist = add("Distance", CurvesList=slit_curves, Sampling=int(np.ceil(4 * longest / size_slit)) + 1)
+    def sampling(curves, size):
+        return int(np.ceil(4 * max((gmsh.model.occ.getMass(1, c) for c in curves), default=0.0) / size)) + 1
+
+    slit_dist = add("Distance", CurvesList=slit_curves, Sampling=sampling(slit_curves, size_slit))
     fields = [
         add("Constant", SurfacesList=slit_faces, VIn=size_slit, VOut=size_panel, IncludeBoundary=1),
-        add("Threshold", InField=dist, SizeMin=size_slit, SizeMax=size_panel, DistMin=0.0, DistMax=ramp),
+        add("Threshold", InField=slit_dist, SizeMin=size_slit, SizeMax=size_panel, DistMin=0.0,
+            DistMax=max(size_panel - size_slit, 0.0) / grading),
     ]
-    thickness = max(size_panel - size_hinge, 0.0) / grading
-    for x0, y0, x1, y1 in hinge_boxes:
-        fields.append(add("Box", VIn=size_hinge, VOut=size_panel, XMin=x0, XMax=x1, YMin=y0, YMax=y1,
-                          ZMin=-1.0, ZMax=1.0, Thickness=thickness))
+    neck_points, neck_curves = necks
+    if neck_points or neck_curves:
+        neck_dist = add("Distance", PointsList=list(neck_points), CurvesList=list(neck_curves),
+                        Sampling=sampling(neck_curves, size_hinge))
+        fields.append(add("Threshold", InField=neck_dist, SizeMin=size_hinge, SizeMax=size_panel,
+                          DistMin=neck_radius, DistMax=neck_radius + max(size_panel - size_hinge, 0.0) / grading))
     field.setAsBackgroundMesh(add("Min", FieldsList=fields))
 
 
