@@ -102,6 +102,22 @@ def test_slits_and_hinges_resolved(cells):
             assert e[:, neck].max() < d1
 
 
+@pytest.mark.parametrize("H, d1", [(6.0, 0.24), (24.0, 2.16)])
+def test_hinge_necks_get_the_hinge_size(H, d1):
+    """Every element in a neck (a short one, whose axis is its middle point, and a long one) is near
+    ``size_hinge``, and the size grows with slope ``grading`` away from the necks."""
+    fine = dict(size_slit=0.15, size_panel=1.5, size_hinge=0.05)
+    sm = mesh_sheet(unit_cell(L, H, d1, D2, B), **fine)
+    m, e = sm.mesh, edge_lengths(sm.mesh)
+    c = m.p[:, m.t].mean(axis=1)
+    apex = L - B / 2 - d1  # the middle horizontal slit's right tip, its neck to the vertical slit on x = L
+    neck = sm.plastic & (c[0] > apex) & (c[0] < L - B / 2) & (np.abs(c[1] - H / 2) < B / 2)
+    assert neck.sum() >= 4 and e[:, neck].max() < 2 * fine["size_hinge"]
+    # a panel point 1 mm from every slit and neck: slit size + 0.5 per mm, not the hinge size
+    panel = sm.plastic & (np.abs(c[0] - L / 2) < 0.3) & (np.abs(c[1] - (H / 2 + 1.0 + B / 2)) < 0.2)
+    assert panel.any() and np.median(e[:, panel]) > 2 * fine["size_hinge"]
+
+
 def test_ring_sheet():
     sheet = ring_sheet()
     sm = mesh_sheet(sheet, **COARSE)

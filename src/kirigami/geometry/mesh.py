@@ -9,8 +9,9 @@ is ``"plastic"``.  Nodes on ``x = 0`` and ``x = W`` match after a shift by
 periodic constraint can pair them node by node.
 
 Element size: ``size_slit`` inside the slits and on their edges,
-``size_hinge`` in the neck of every ligament (within ``b/2`` of its axis, the
-segment from a slit tip's apex straight to the neighbouring slit), each growing
+``size_hinge`` within ``b/2`` of every ligament's neck axis (the segment from a
+slit tip's apex straight to the neighbouring slit: the slit-wide neck and the
+plastic flanking the slit tip) outside the slits' interiors, each growing
 linearly with slope ``grading`` (default ``GRADING``) to ``size_panel`` in the
 panels (and in the ``removed`` rectangles, away from slits).  Both are gmsh
 ``Distance`` fields (to the slit edges, to the neck axes: free curves of the
@@ -108,9 +109,10 @@ def mesh_sheet(
         void = {tag for piece in children[1:] for _, tag in piece} & inside
         slit_faces = {tag for piece in children[1 : 1 + len(slots)] for _, tag in piece} & inside
         occ.remove([(2, tag) for _, tag in occ.getEntities(2) if tag not in inside], recursive=True)
-        necks = _add_neck_axes(occ, _neck_axes(slits))
+        necks = [occ.addLine(occ.addPoint(x0, y0, 0.0), occ.addPoint(x1, y1, 0.0))
+                 for x0, y0, x1, y1 in _neck_axes(slits)]
         occ.synchronize()
-        edges = _set_periodic(W, Ht, periodic_y, exclude=set(necks[1]))
+        edges = _set_periodic(W, Ht, periodic_y, exclude=set(necks))
         slit_curves = sorted(
             {abs(c) for _, c in gmsh.model.getBoundary([(2, s) for s in sorted(slit_faces)], oriented=False)}
             - edges
@@ -236,9 +238,8 @@ def _set_periodic(W: float, Ht: float, periodic_y: bool, exclude: set[int] = fro
 
 
 def _neck_axes(slits: list[Slit]) -> list[tuple[float, float, float, float]]:
-    """The ligament necks' axes ``(x0, y0, x1, y1)``: the points ``b/2`` in from both ends of the neck (from a
-    slit tip's apex straight on to the nearest other slit), so the axis's ``b/2`` neighbourhood spans the
-    neck end to end; a neck no longer than ``b`` has its middle point as axis (``x0, y0 = x1, y1``)."""
+    """The ligament necks' axes ``(x0, y0, x1, y1)``: from each slit tip's apex straight on to the nearest
+    other slit (every point of the slit-wide neck is within ``b/2`` of its axis)."""
     P0 = np.array([[s.x0, s.y0] for s in slits])
     P1 = np.array([[s.x1, s.y1] for s in slits])
     r = slits[0].b / 2
@@ -249,24 +250,8 @@ def _neck_axes(slits: list[Slit]) -> list[tuple[float, float, float, float]]:
             apex = tip + sign * r * d
             gap = _distance_to_segments(apex, P0, P1) - r
             gap[k] = np.inf
-            delta = gap.min()
-            a = apex + sign * min(r, delta / 2) * d
-            e = apex + sign * max(delta - r, delta / 2) * d
-            axes.append((*a, *e))
+            axes.append((*apex, *(apex + sign * gap.min() * d)))
     return axes
-
-
-def _add_neck_axes(occ, axes) -> tuple[list[int], list[int]]:
-    """The neck axes as free model entities (in no surface): ``(points, curves)``, a point for a neck whose
-    axis is its middle point."""
-    points, curves = [], []
-    for x0, y0, x1, y1 in axes:
-        a = occ.addPoint(x0, y0, 0.0)
-        if np.hypot(x1 - x0, y1 - y0) > 1e-9:
-            curves.append(occ.addLine(a, occ.addPoint(x1, y1, 0.0)))
-        else:
-            points.append(a)
-    return points, curves
 
 
 def _distance_to_segments(q: np.ndarray, P0: np.ndarray, P1: np.ndarray) -> np.ndarray:
@@ -275,11 +260,14 @@ def _distance_to_segments(q: np.ndarray, P0: np.ndarray, P1: np.ndarray) -> np.n
     return np.linalg.norm(q - (P0 + s[:, None] * seg), axis=1)
 
 
-def _set_sizes(slit_faces, slit_curves, necks, neck_radius, size_slit, size_panel, size_hinge, grading) -> None:
+def _set_sizes(slit_faces, slit_curves, neck_curves, neck_radius, size_slit, size_panel, size_hinge, grading) -> None:
     """Background size: the min of ``size_slit`` in the slits, a distance threshold on their edges
-    (``size_slit`` on them, ``+ grading`` per mm off), and one on the neck axes ``necks = (points,
-    curves)`` (``size_hinge`` within ``neck_radius``, ``+ grading`` per mm beyond), all capped at
-    ``size_panel``."""
+    (``size_slit`` on them, ``+ grading`` per mm off), and, outside the slits' interiors, one on the neck
+    axes (``size_hinge`` within ``neck_radius``, ``+ grading`` per mm beyond), all capped at ``size_panel``.
+
+    Within ``neck_radius`` of the axis lie the neck's rectangle, the slit edge where it meets it and the
+    plastic flanking each slit tip; the half-discs beyond the axis ends reach into the slit tips, where
+    ``Max`` with a constant ``size_slit`` in the slits' interiors (0 elsewhere) keeps ``size_slit``."""
     field = gmsh.model.mesh.field
 
     def add(kind, **values):
@@ -289,20 +277,19 @@ def _set_sizes(slit_faces, slit_curves, necks, neck_radius, size_slit, size_pane
         return tag
 
     def sampling(curves, size):
-        return int(np.ceil(4 * max((gmsh.model.occ.getMass(1, c) for c in curves), default=0.0) / size)) + 1
+        return int(np.ceil(4 * max(gmsh.model.occ.getMass(1, c) for c in curves) / size)) + 1
 
     slit_dist = add("Distance", CurvesList=slit_curves, Sampling=sampling(slit_curves, size_slit))
+    neck_dist = add("Distance", CurvesList=list(neck_curves), Sampling=sampling(neck_curves, size_hinge))
+    neck = add("Threshold", InField=neck_dist, SizeMin=size_hinge, SizeMax=size_panel, DistMin=neck_radius,
+               DistMax=neck_radius + max(size_panel - size_hinge, 0.0) / grading)
     fields = [
         add("Constant", SurfacesList=slit_faces, VIn=size_slit, VOut=size_panel, IncludeBoundary=1),
         add("Threshold", InField=slit_dist, SizeMin=size_slit, SizeMax=size_panel, DistMin=0.0,
             DistMax=max(size_panel - size_slit, 0.0) / grading),
+        add("Max", FieldsList=[neck, add("Constant", SurfacesList=slit_faces, VIn=size_slit, VOut=0.0,
+                                           IncludeBoundary=0)]),
     ]
-    neck_points, neck_curves = necks
-    if neck_points or neck_curves:
-        neck_dist = add("Distance", PointsList=list(neck_points), CurvesList=list(neck_curves),
-                        Sampling=sampling(neck_curves, size_hinge))
-        fields.append(add("Threshold", InField=neck_dist, SizeMin=size_hinge, SizeMax=size_panel,
-                          DistMin=neck_radius, DistMax=neck_radius + max(size_panel - size_hinge, 0.0) / grading))
     field.setAsBackgroundMesh(add("Min", FieldsList=fields))
 
 
