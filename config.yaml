@@ -47,6 +47,8 @@ solver:
   load_steps: 1             # initial number of equal load increments (the ramp cuts back on failure)
   min_load_increment: 1.0e-4  # cut-back floor, as a fraction of Pbar
   max_cutbacks: 12
+  stall_step: 1.0e-3        # a line-search step shorter than this, ...
+  stall_iterations: 3       # ... this many iterations in a row, fails the load step (it crawls to the admissible set's edge; 0: never)
 
 cell_grid:
   H_over_L: [0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0]

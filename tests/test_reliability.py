@@ -100,6 +100,26 @@ def test_a_non_finite_residual_is_a_failure():
     assert not out.converged and "non-finite" in out.reason and out.load <= 0.3
 
 
+def test_a_step_crawling_to_the_edge_of_the_admissible_set_fails_as_stalled():
+    # past the limit load the Newton step always leaves the admissible set; each line search halves it
+    # until it stays inside, so z creeps towards the edge with ever shorter steps
+    from kirigami.fem import linsolve
+    from kirigami.fem.newton import newton
+
+    def run(stall_iterations):
+        s = NewtonSettings(rtol=1e-10, max_iter=60, linear_solver="superlu", stall_iterations=stall_iterations)
+        timing = {"assemble_s": 0.0, "solve_s": 0.0, "line_search_s": 0.0}
+        return newton(Toy(F=2.0), np.zeros(2), 1.0, s, timing, linsolve.DirectSolver("superlu"))
+
+    ok, z, its, _, reason = run(3)
+    assert not ok and "stalled" in reason and np.all(np.abs(z) < 1.0)
+    ok_off, _, its_off, _, reason_off = run(0)
+    assert not ok_off and "no admissible descent" in reason_off
+    # it gives up three iterations after the steps fall below 1e-3 (9 iterations), not when one would
+    # fall below 1e-8 (17)
+    assert its <= 10 and its_off >= its + 6
+
+
 def test_the_cutback_budget_ends_the_ramp():
     s = NewtonSettings(rtol=1e-10, max_iter=8, load_steps=4, min_increment=1e-9, max_cutbacks=2,
                        linear_solver="superlu")

@@ -123,6 +123,8 @@ properties:
       load_steps: {type: integer, minimum: 1, maximum: 1000, description: "initial number of equal load increments"}
       min_load_increment: {type: number, exclusiveMinimum: 0, maximum: 1, description: "smallest load increment (fraction of Pbar) before the point is reported failed"}
       max_cutbacks: {type: integer, minimum: 0, maximum: 100, description: "cut-backs allowed over a solve"}
+      stall_step: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 1.0e-3, description: "a line-search step shorter than this counts towards a stall"}
+      stall_iterations: {type: integer, minimum: 0, maximum: 100, default: 3, description: "iterations in a row with steps below stall_step that fail a load step (0: never)"}
 
   cell_grid:
     type: object

@@ -5,7 +5,11 @@ and exact Hessian), ``energy(z, load) -> Pi`` (``+inf`` outside the admissible
 set) and ``force_scale`` (the norm the residual tolerance is relative to).
 
 Each load step solves ``r(z; load) = 0`` by Newton with a backtracking line
-search on ``Pi`` (Armijo), so no step leaves the admissible set.  The ramp
+search on ``Pi`` (Armijo), so no step leaves the admissible set.  A step whose
+line search accepts only steps shorter than ``stall_step`` for ``stall_iterations``
+iterations in a row has stalled (it crawls towards the edge of the admissible
+set, e.g. rubber near its locking stretch) and fails, so the ramp cuts back
+instead of halving its way down to a step of 1e-8.  The ramp
 starts with ``load_steps`` equal increments, grows the increment after easy
 steps, halves it after a failed one (the *cut-back*), and predicts each step's
 start by extrapolating the last two converged states.  A step short of the full
@@ -40,6 +44,8 @@ class NewtonSettings:
     max_cutbacks: int = 12
     linear_solver: str = "auto"
     path_rtol: float = 1e-5
+    stall_step: float = 1e-3
+    stall_iterations: int = 3  # 0: never stop a step for stalling
 
     @classmethod
     def from_config(cls, solver: dict) -> "NewtonSettings":
@@ -51,6 +57,8 @@ class NewtonSettings:
             max_cutbacks=solver["max_cutbacks"],
             linear_solver=solver["linear_solver"],
             path_rtol=solver.get("path_rtol", cls.path_rtol),
+            stall_step=solver.get("stall_step", cls.stall_step),
+            stall_iterations=solver.get("stall_iterations", cls.stall_iterations),
         )
 
 
@@ -88,6 +96,7 @@ def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict,
     t0 = time.perf_counter()
     Pi, r = gradient(z, load)
     timing["assemble_s"] += time.perf_counter() - t0
+    stalled = 0  # iterations in a row whose accepted step was shorter than stall_step
     for it in range(s.max_iter + 1):
         rnorm = float(np.linalg.norm(r))
         if not np.isfinite(Pi) or not np.isfinite(rnorm):
@@ -124,6 +133,11 @@ def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict,
             Pi_new, r_new = problem.energy(z + alpha * p, load), None
         z = z + alpha * p
         log.info("  load %.4f iteration %d: |r| = %.2e, step %.3g", load, it + 1, rnorm, alpha)
+        stalled = stalled + 1 if alpha < s.stall_step else 0
+        if s.stall_iterations and stalled >= s.stall_iterations:
+            timing["line_search_s"] += time.perf_counter() - t2
+            return False, z, it + 1, rnorm, (f"line search stalled (steps below {s.stall_step:g} for "
+                                              f"{s.stall_iterations} iterations)")
         if r_new is None:
             Pi, r = gradient(z, load)
         else:
