@@ -3,8 +3,8 @@
 * Cell table (Fig. 2a), ``tables/cell_strains.csv``: one line per grid point
   ``(H/L, delta1/L)`` of a full rectangular grid with ``eps_z``, ``eps_phi``
   and ``converged``.  Strains between grid points are bilinear in
-  ``(H/L, delta1/L)`` (:func:`bilinear`: what
-  :class:`scipy.interpolate.RegularGridInterpolator` gives with ``method='linear'``), as in the paper.
+  ``(H/L, delta1/L)`` (:class:`scipy.interpolate.RegularGridInterpolator`,
+  ``method='linear'``), as in the paper.
 * Ring table (Fig. 3b), ``tables/ring.csv``: one line per ``d = delta1/L`` of
   the seven soft cells of an 8-cell ring with ``eps_z``, ``dtheta_rad`` and
   ``converged``.  The design variable of a bending row is the signed turning
@@ -34,6 +34,7 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+from scipy.interpolate import RegularGridInterpolator
 
 log = logging.getLogger("kirigami")
 
@@ -116,9 +117,11 @@ class CellTable:
     source: str = ""
 
     def __post_init__(self) -> None:
+        failed = (~self.converged).astype(float)
         values = np.stack([np.where(self.converged, self.eps_z, 0.0),
-                           np.where(self.converged, self.eps_phi, 0.0), (~self.converged).astype(float)])
-        object.__setattr__(self, "_values", values)
+                           np.where(self.converged, self.eps_phi, 0.0), failed], axis=-1)
+        object.__setattr__(self, "_interp", RegularGridInterpolator(
+            (self.H_over_L, self.delta1_over_L), values, method="linear", bounds_error=False, fill_value=np.nan))
 
     @property
     def bounds(self) -> tuple[tuple[float, float], tuple[float, float]]:
@@ -138,29 +141,12 @@ class CellTable:
         (h0, h1), (d0, d1) = self.bounds
         tol = 1e-12
         outside = (H < h0 - tol) | (H > h1 + tol) | (d < d0 - tol) | (d > d1 + tol)
-        ez, ep, failed = bilinear(self.H_over_L, self.delta1_over_L, self._values,
-                                  np.clip(H, h0, h1), np.clip(d, d0, d1))
-        bad = outside | (failed > 1e-12) | ~np.isfinite(ez)
-        return np.where(bad, np.nan, ez), np.where(bad, np.nan, ep)
-
-
-def bilinear(xs: np.ndarray, ys: np.ndarray, values: np.ndarray, x, y) -> np.ndarray:
-    """``values (k, nx, ny)`` on the rectilinear grid ``xs x ys``, bilinear at ``(x, y)`` inside it:
-    ``(1 - s)(1 - t) v_ij + s (1 - t) v_i+1,j + (1 - s) t v_i,j+1 + s t v_i+1,j+1`` with
-    ``s = (x - x_i)/(x_i+1 - x_i)``, ``t`` likewise, in the grid rectangle ``i, j`` holding the point
-    (the last one for a point on the far edge).  Returns ``(k, *x.shape)``; what
-    :class:`scipy.interpolate.RegularGridInterpolator` gives, without its per-call checks (the designs'
-    optimisers call it some 10^5 times)."""
-    ny = ys.size
-    i = np.clip(np.searchsorted(xs, x, side="right") - 1, 0, xs.size - 2)
-    j = np.clip(np.searchsorted(ys, y, side="right") - 1, 0, ny - 2)
-    s = (x - xs.take(i)) / (xs.take(i + 1) - xs.take(i))
-    t = (y - ys.take(j)) / (ys.take(j + 1) - ys.take(j))
-    k = i * ny + j
-    flat = values.reshape(values.shape[0], -1)
-    v00, v10 = flat.take(k, axis=1), flat.take(k + ny, axis=1)
-    v01, v11 = flat.take(k + 1, axis=1), flat.take(k + ny + 1, axis=1)
-    return (1 - s) * ((1 - t) * v00 + t * v01) + s * ((1 - t) * v10 + t * v11)
+        pts = np.stack([np.clip(H, h0, h1), np.clip(d, d0, d1)], axis=-1)
+        v = self._interp(pts)
+        bad = outside | (v[..., 2] > 1e-12) | ~np.isfinite(v[..., 0])
+        ez = np.where(bad, np.nan, v[..., 0])
+        ep = np.where(bad, np.nan, v[..., 1])
+        return ez, ep
 
 
 def _grid(df: pd.DataFrame, path: str | Path, what: str) -> tuple[np.ndarray, np.ndarray, pd.DataFrame]:
