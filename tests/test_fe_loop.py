@@ -160,3 +160,21 @@ def test_fe_check_of_a_path_design_is_refused_before_any_compute(tmp_path, capsy
     err = capsys.readouterr().err
     assert rc == 2 and "--fe-check" in err and "axisymmetric" in err
     assert not (tmp_path / "o").exists()
+
+
+def test_a_trial_column_gives_up_after_fe_loop_trial_max_cutbacks(monkeypatch):
+    # the loop's redesigns are trials: their column gets at most fe_loop.trial_max_cutbacks cut-backs
+    import kirigami.pipeline.fe_loop as pipeline_fe_loop
+
+    seen = {}
+
+    def fake_solve_column(cfg, Hl, dl, n_phi, **kwargs):
+        seen.update(kwargs)
+        raise RuntimeError("stop here")
+
+    monkeypatch.setattr(pipeline_fe_loop, "solve_column", fake_solve_column)
+    cfg = yaml.safe_load((ROOT / "config.yaml").read_text())
+    solve = column_solver(cfg, "jar", 25, ColumnSettings.from_config(cfg["column"]))
+    with pytest.raises(RuntimeError, match="stop here"):
+        solve({"H_over_L": [0.5, 1.0], "delta1_over_L": [0.02, 0.04]})
+    assert seen["max_cutbacks"] == cfg["fe_loop"]["trial_max_cutbacks"] == 3

@@ -120,6 +120,20 @@ def test_a_step_crawling_to_the_edge_of_the_admissible_set_fails_as_stalled():
     assert its <= 10 and its_off >= its + 6
 
 
+def test_a_cutback_halves_the_increment_tried_and_never_retries_the_same_load(caplog):
+    # after an easy step the running increment (1.0) exceeds what is left to the stop 0.6, which lies past
+    # the limit load 0.5: halving the running increment would retry 0.6 twice from the same state
+    s = NewtonSettings(rtol=1e-10, max_iter=8, load_steps=2, min_increment=1e-3, max_cutbacks=30,
+                       linear_solver="superlu", path_rtol=1e-10)
+    with caplog.at_level("INFO", logger="kirigami"):
+        out = solve_path(Toy(F=2.0), np.zeros(2), s, stops=(0.45, 0.6))
+    failed = [float(m) for m in re.findall(r"load (\S+) failed", caplog.text)]
+    assert not out.converged and 0.45 <= out.load < 0.5 and failed[0] == pytest.approx(0.6)
+    assert all(a != b for a, b in zip(failed, failed[1:]))  # never the same load twice in a row
+    # the first cut-back: half of the 0.15 tried from 0.45, so the next try is 0.525
+    assert failed[1] == pytest.approx(0.525, abs=1e-4)
+
+
 def test_the_cutback_budget_ends_the_ramp():
     s = NewtonSettings(rtol=1e-10, max_iter=8, load_steps=4, min_increment=1e-9, max_cutbacks=2,
                        linear_solver="superlu")

@@ -11,7 +11,9 @@ iterations in a row has stalled (it crawls towards the edge of the admissible
 set, e.g. rubber near its locking stretch) and fails, so the ramp cuts back
 instead of halving its way down to a step of 1e-8.  The ramp
 starts with ``load_steps`` equal increments, grows the increment after easy
-steps, halves it after a failed one (the *cut-back*), and predicts each step's
+steps, halves the increment it tried after a failed one (the *cut-back*; not the
+running increment, which after easy steps can exceed what is left to a stop or
+the full load, so halving it could retry the same load from the same state), and predicts each step's
 start by extrapolating the last two converged states.  A step short of the full
 load is only a way to the next one, so it stops at the looser ``path_rtol``; the
 last step converges to ``rtol``.  A ramp may be given *stops*: load factors it
@@ -192,7 +194,7 @@ def solve_path(problem, z0: np.ndarray, s: NewtonSettings, describe=None, stops=
                 dlam = min(1.5 * dlam, 1.0)
         else:
             out.cutbacks += 1
-            dlam *= 0.5
+            dlam = 0.5 * (target - lam)  # half the increment tried (a stop or the full load may have cut dlam short)
             log.info("load %.4f failed (%s); cut back to increment %.3g", target, reason, dlam)
             if dlam < s.min_increment or out.cutbacks > s.max_cutbacks:
                 out.z, out.load, out.reason = z, lam, f"{reason} at load {target:.4f} after {out.cutbacks} cut-backs"

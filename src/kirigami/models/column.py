@@ -115,11 +115,13 @@ class ColumnResult:
 
 
 def solve_column(cfg: dict, H_over_L, delta1_over_L, n_phi: int, mesh_factor: float = 1.0, removed=(),
-                 sheet_mesh=None, top: str = "flat", load_steps: int | None = None) -> ColumnResult:
+                 sheet_mesh=None, top: str = "flat", load_steps: int | None = None,
+                 max_cutbacks: int | None = None) -> ColumnResult:
     """Inflate the column of rows ``(H/L, delta1/L)`` (bottom first) to ``Pbar``; rows, path and cost.
 
     ``removed``: rectangles cut out of the plastic (:func:`strip_rectangles`); with any, the column
-    is two cells wide (a strip in every second cell).  Writes nothing.
+    is two cells wide (a strip in every second cell).  ``max_cutbacks`` caps the solver section's.
+    Writes nothing.
     """
     t0 = time.perf_counter()
     sheet = column_sheet(cfg, H_over_L, delta1_over_L, n_cols=2 if len(removed) else 1)
@@ -132,6 +134,8 @@ def solve_column(cfg: dict, H_over_L, delta1_over_L, n_phi: int, mesh_factor: fl
     settings = NewtonSettings.from_config(cfg["solver"])
     if load_steps is not None:  # the column follows the load path (docs/model.md section 8)
         settings = replace(settings, load_steps=int(load_steps))
+    if max_cutbacks is not None:  # a trial column (the FE-true loop's) gives up sooner than the solver section says
+        settings = replace(settings, max_cutbacks=min(settings.max_cutbacks, int(max_cutbacks)))
     path = solve_path(problem, problem.z0, settings, describe=problem.summary)
     record = {
         "n_rows": sheet.n_rows, "n_phi": int(n_phi), "R_mm": problem.R,
