@@ -55,13 +55,14 @@ class LoopSettings:
     goal_rms_mm: float = 0.5
     min_improvement: float = 0.05
     relaxation: float = 1.0
+    trial_max_cutbacks: int = 3  # cut-backs a redesign's column may take before it is given up
 
     @classmethod
     def from_config(cls, section: dict, name: str = "") -> "LoopSettings":
         """The section's settings; ``goals[name] = [max, rms]`` (mm) replaces the goals for design ``name``."""
         goal_max, goal_rms = section.get("goals", {}).get(name, (section["goal_max_mm"], section["goal_rms_mm"]))
         return cls(int(section["max_iterations"]), float(goal_max), float(goal_rms), float(section["min_improvement"]),
-                   float(section["relaxation"]))
+                   float(section["relaxation"]), int(section.get("trial_max_cutbacks", cls.trial_max_cutbacks)))
 
     def score(self, rec: dict) -> float:
         """How far an iterate is from the goals: ``max(max / goal_max, rms / goal_rms)`` (at most 1: met)."""

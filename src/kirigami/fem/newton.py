@@ -13,8 +13,8 @@ instead of halving its way down to a step of 1e-8.  The ramp
 starts with ``load_steps`` equal increments, grows the increment after easy
 steps, halves the increment it tried after a failed one (the *cut-back*; not the
 running increment, which after easy steps can exceed what is left to a stop or
-the full load, so halving it could retry the same load from the same state), and predicts each step's
-start by extrapolating the last two converged states.  A step short of the full
+the full load, so halving it could retry the same load from the same state),
+and predicts each step's start by extrapolating the last two converged states.  A step short of the full
 load is only a way to the next one, so it stops at the looser ``path_rtol``; the
 last step converges to ``rtol``.  A ramp may be given *stops*: load factors it
 must land on (an increment never steps over one), where it converges to ``rtol``

@@ -78,16 +78,12 @@ def check_fe_rows(frame: pd.DataFrame, check: dict) -> FeRows:
     return FeRows(frame["r_fe_mm"].to_numpy(float), z_mid, zb, record)
 
 
-TRIAL_MAX_CUTBACKS = 3  # the schema's default of fe_loop.trial_max_cutbacks
-
-
 def column_solver(cfg: dict, name: str, n_phi: int, settings: ColumnSettings):
     """``solve(prediction) -> FeRows``: the column FE of a design's predicted rows (strips as predicted).
 
     A trial column cuts back at most ``fe_loop.trial_max_cutbacks`` times: a redesign whose column cannot
-    reach ``Pbar`` soon is given up (the loop keeps the iterate before it), where one cut back to a limit
-    load took 16 minutes (docs/model.md section 10)."""
-    trial_cutbacks = cfg.get("fe_loop", {}).get("trial_max_cutbacks", TRIAL_MAX_CUTBACKS)
+    reach ``Pbar`` soon is given up (the loop keeps the iterate before it; docs/model.md section 10)."""
+    trial_cutbacks = cfg.get("fe_loop", {}).get("trial_max_cutbacks", LoopSettings.trial_max_cutbacks)
 
     def solve(pred: dict) -> FeRows:
         Hl, dl = np.asarray(pred["H_over_L"], float), np.asarray(pred["delta1_over_L"], float)
