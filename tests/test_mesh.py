@@ -104,8 +104,8 @@ def test_slits_and_hinges_resolved(cells):
 
 @pytest.mark.parametrize("H, d1", [(6.0, 0.24), (24.0, 2.16)])
 def test_hinge_necks_get_the_hinge_size(H, d1):
-    """Every element in a neck (a short one and a long one) is under twice ``size_hinge``, and a panel
-    point 1 mm off the slits and necks is meshed coarser."""
+    """Every element in a neck (a short one, whose axis is its middle point, and a long one) is near
+    ``size_hinge``, and the size grows with slope ``grading`` away from the necks."""
     fine = dict(size_slit=0.15, size_panel=1.5, size_hinge=0.05)
     sm = mesh_sheet(unit_cell(L, H, d1, D2, B), **fine)
     m, e = sm.mesh, edge_lengths(sm.mesh)

@@ -9,10 +9,14 @@ is ``"plastic"``.  Nodes on ``x = 0`` and ``x = W`` match after a shift by
 periodic constraint can pair them node by node.
 
 Element size: ``size_slit`` inside the slits and on their edges,
-``size_hinge`` in the neck of every ligament (the strip from a slit tip to the
-neighbouring slit, as wide as the slit), each growing linearly with slope
-``grading`` (default ``GRADING``) to ``size_panel`` in the panels (and in the
-``removed`` rectangles, away from slits).
+``size_hinge`` within ``b/2`` of every ligament's neck axis (the segment from a
+slit tip's apex straight to the neighbouring slit: the slit-wide neck and the
+plastic flanking the slit tip) outside the slits' interiors, each growing
+linearly with slope ``grading`` (default ``GRADING``) to ``size_panel`` in the
+panels (and in the ``removed`` rectangles, away from slits).  Both are gmsh
+``Distance`` fields (to the slit edges, to the neck axes: free curves of the
+model, meshed in 1D but in no surface) under a ``Threshold``, so the size costs
+gmsh one nearest-point search per query however many hinges the sheet has.
 """
 
 from __future__ import annotations
@@ -105,13 +109,15 @@ def mesh_sheet(
         void = {tag for piece in children[1:] for _, tag in piece} & inside
         slit_faces = {tag for piece in children[1 : 1 + len(slots)] for _, tag in piece} & inside
         occ.remove([(2, tag) for _, tag in occ.getEntities(2) if tag not in inside], recursive=True)
+        necks = [occ.addLine(occ.addPoint(x0, y0, 0.0), occ.addPoint(x1, y1, 0.0))
+                 for x0, y0, x1, y1 in _neck_axes(slits)]
         occ.synchronize()
-        edges = _set_periodic(W, Ht, periodic_y)
+        edges = _set_periodic(W, Ht, periodic_y, exclude=set(necks))
         slit_curves = sorted(
             {abs(c) for _, c in gmsh.model.getBoundary([(2, s) for s in sorted(slit_faces)], oriented=False)}
             - edges
         )
-        _set_sizes(sorted(slit_faces), slit_curves, _hinge_boxes(slits), *sizes)
+        _set_sizes(sorted(slit_faces), slit_curves, necks, slits[0].b / 2, *sizes)
         gmsh.model.addPhysicalGroup(2, sorted(inside - void), name="plastic")
         gmsh.model.addPhysicalGroup(2, sorted(void), name="void")
         gmsh.model.mesh.generate(2)
@@ -197,16 +203,17 @@ def _periodic_images(rects, W: float, Ht: float, periodic_y: bool) -> list[tuple
     return out
 
 
-def _set_periodic(W: float, Ht: float, periodic_y: bool) -> set[int]:
+def _set_periodic(W: float, Ht: float, periodic_y: bool, exclude: set[int] = frozenset()) -> set[int]:
     """Pair each boundary curve on ``x = W`` (``y = H``) with its translate on ``x = 0`` (``y = 0``).
 
-    Returns the tags of all curves on the domain's edges.
+    Returns the tags of all curves on the domain's edges; the curves ``exclude`` (the free neck axes)
+    are never edges.
     """
     eps = 1e-6 * max(W, Ht)
 
     def on_line(x0, y0, x1, y1):
         box = (x0 - eps, y0 - eps, -eps, x1 + eps, y1 + eps, eps)
-        return [tag for _, tag in gmsh.model.getEntitiesInBoundingBox(*box, dim=1)]
+        return [tag for _, tag in gmsh.model.getEntitiesInBoundingBox(*box, dim=1) if tag not in exclude]
 
     pairs = [
         ((W, 0.0), on_line(0, 0, 0, Ht), on_line(W, 0, W, Ht)),
@@ -230,24 +237,21 @@ def _set_periodic(W: float, Ht: float, periodic_y: bool) -> set[int]:
     return edges
 
 
-def _hinge_boxes(slits: list[Slit]) -> list[tuple[float, float, float, float]]:
-    """Bounding boxes of the ligament necks: from each slit tip straight to the nearest other slit."""
+def _neck_axes(slits: list[Slit]) -> list[tuple[float, float, float, float]]:
+    """The ligament necks' axes ``(x0, y0, x1, y1)``: from each slit tip's apex straight on to the nearest
+    other slit (every point of the slit-wide neck is within ``b/2`` of its axis)."""
     P0 = np.array([[s.x0, s.y0] for s in slits])
     P1 = np.array([[s.x1, s.y1] for s in slits])
     r = slits[0].b / 2
-    boxes = []
+    axes = []
     for k in range(len(slits)):
         d = (P1[k] - P0[k]) / np.linalg.norm(P1[k] - P0[k])
-        n = np.array([-d[1], d[0]])
         for tip, sign in ((P1[k], 1.0), (P0[k], -1.0)):
             apex = tip + sign * r * d
             gap = _distance_to_segments(apex, P0, P1) - r
             gap[k] = np.inf
-            delta = gap.min()
-            far = apex + sign * delta * d
-            corners = np.array([apex + r * n, apex - r * n, far + r * n, far - r * n])
-            boxes.append((*corners.min(axis=0), *corners.max(axis=0)))
-    return boxes
+            axes.append((*apex, *(apex + sign * gap.min() * d)))
+    return axes
 
 
 def _distance_to_segments(q: np.ndarray, P0: np.ndarray, P1: np.ndarray) -> np.ndarray:
@@ -256,9 +260,14 @@ def _distance_to_segments(q: np.ndarray, P0: np.ndarray, P1: np.ndarray) -> np.n
     return np.linalg.norm(q - (P0 + s[:, None] * seg), axis=1)
 
 
-def _set_sizes(slit_faces, slit_curves, hinge_boxes, size_slit, size_panel, size_hinge, grading) -> None:
-    """Background size: min of ``size_slit`` in the slits, a distance threshold on their edges, and
-    one box per hinge neck."""
+def _set_sizes(slit_faces, slit_curves, neck_curves, neck_radius, size_slit, size_panel, size_hinge, grading) -> None:
+    """Background size: the min of ``size_slit`` in the slits, a distance threshold on their edges
+    (``size_slit`` on them, ``+ grading`` per mm off), and, outside the slits' interiors, one on the neck
+    axes (``size_hinge`` within ``neck_radius``, ``+ grading`` per mm beyond), all capped at ``size_panel``.
+
+    Within ``neck_radius`` of the axis lie the neck's rectangle, the slit edge where it meets it and the
+    plastic flanking each slit tip; the half-discs beyond the axis ends reach into the slit tips, where
+    ``Max`` with a constant ``size_slit`` in the slits' interiors (0 elsewhere) keeps ``size_slit``."""
     field = gmsh.model.mesh.field
 
     def add(kind, **values):
@@ -267,17 +276,20 @@ def _set_sizes(slit_faces, slit_curves, hinge_boxes, size_slit, size_panel, size
             (field.setNumbers if isinstance(value, list) else field.setNumber)(tag, name, value)
         return tag
 
-    longest = max(gmsh.model.occ.getMass(1, c) for c in slit_curves)
-    ramp = max(size_panel - size_slit, 0.0) / grading
-    dist = add("Distance", CurvesList=slit_curves, Sampling=int(np.ceil(4 * longest / size_slit)) + 1)
+    def sampling(curves, size):
+        return int(np.ceil(4 * max(gmsh.model.occ.getMass(1, c) for c in curves) / size)) + 1
+
+    slit_dist = add("Distance", CurvesList=slit_curves, Sampling=sampling(slit_curves, size_slit))
+    neck_dist = add("Distance", CurvesList=list(neck_curves), Sampling=sampling(neck_curves, size_hinge))
+    neck = add("Threshold", InField=neck_dist, SizeMin=size_hinge, SizeMax=size_panel, DistMin=neck_radius,
+               DistMax=neck_radius + max(size_panel - size_hinge, 0.0) / grading)
     fields = [
         add("Constant", SurfacesList=slit_faces, VIn=size_slit, VOut=size_panel, IncludeBoundary=1),
-        add("Threshold", InField=dist, SizeMin=size_slit, SizeMax=size_panel, DistMin=0.0, DistMax=ramp),
+        add("Threshold", InField=slit_dist, SizeMin=size_slit, SizeMax=size_panel, DistMin=0.0,
+            DistMax=max(size_panel - size_slit, 0.0) / grading),
+        add("Max", FieldsList=[neck, add("Constant", SurfacesList=slit_faces, VIn=size_slit, VOut=0.0,
+                                           IncludeBoundary=0)]),
     ]
-    thickness = max(size_panel - size_hinge, 0.0) / grading
-    for x0, y0, x1, y1 in hinge_boxes:
-        fields.append(add("Box", VIn=size_hinge, VOut=size_panel, XMin=x0, XMax=x1, YMin=y0, YMax=y1,
-                          ZMin=-1.0, ZMax=1.0, Thickness=thickness))
     field.setAsBackgroundMesh(add("Min", FieldsList=fields))
 
 
