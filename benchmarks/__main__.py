@@ -28,6 +28,8 @@ BENCHMARKS = {
     "scheduler": ("scheduler", "Snakemake's own CPU on a toy workflow: its timers as they are against one", "repeats",
                   True),
     "fe_loop": ("fe_loop", "the FE-true loop's cost per design, collected from results/designs", None, True),
+    "goals": ("goals", "the speed goals against the figures in the file (last: it reads what the others wrote)", None,
+              True),
 }
 DEFAULT = [k for k, v in BENCHMARKS.items() if v[3]]
 

@@ -4,7 +4,7 @@
 --forceall``) and compares what it computed with the committed results (``results/reproduction.json``).
 ``full_study_s`` is the ``make reproduce`` wall time (the comparison included, about a second),
 ``reproduce_setup_s`` the set-up before it, ``study_job_minutes`` the sum of every job's own wall time
-(``results/benchmarks/**/*.tsv`` of the jobs it ran), ``study_job_cpu_minutes`` their CPU time (the figure that
+(``results/benchmarks/**/*.tsv`` of the jobs it ran; per rule in ``study_job_minutes_by_rule``), ``study_job_cpu_minutes`` their CPU time (the figure that
 holds when other work shares the cores), ``study_snakemake_cpu_s`` the CPU time of the ``snakemake``
 process itself (its scheduling, not its jobs; sampled from ``/proc`` every 5 s, so up to 5 s short, and
 absent where there is no ``/proc``), ``full_study_reproduced`` the report's verdict.  The report is copied
@@ -27,12 +27,19 @@ import pandas as pd
 from .common import ROOT, record, summary
 
 
-def job_seconds(clone: Path, since: float) -> tuple[float, float]:
-    """Wall and CPU seconds summed over the jobs the run ran: the benchmark files (``s``, ``cpu_time``) written
-    after ``since`` (the on-demand rules' committed files, such as the 3D check's, are not rerun)."""
-    files = [f for f in (clone / "results" / "benchmarks").rglob("*.tsv") if f.stat().st_mtime >= since]
+def job_seconds(clone: Path, since: float) -> tuple[float, float, dict[str, float]]:
+    """Wall and CPU seconds summed over the jobs the run ran, and the wall minutes per rule (largest first): the
+    benchmark files (``s``, ``cpu_time``; ``<rule>/<job>.tsv`` or ``<rule>.tsv``) written after ``since`` (the
+    on-demand rules' committed files, such as the 3D check's, are not rerun)."""
+    bench = clone / "results" / "benchmarks"
+    files = [f for f in sorted(bench.rglob("*.tsv")) if f.stat().st_mtime >= since]
     rows = [pd.read_csv(f, sep="\t").iloc[-1] for f in files]
-    return sum(float(r["s"]) for r in rows), sum(float(r["cpu_time"]) for r in rows)
+    by_rule: dict[str, float] = {}
+    for f, r in zip(files, rows):
+        rule = f.parent.name if f.parent != bench else f.stem
+        by_rule[rule] = by_rule.get(rule, 0.0) + float(r["s"]) / 60.0
+    return (sum(float(r["s"]) for r in rows), sum(float(r["cpu_time"]) for r in rows),
+            dict(sorted(by_rule.items(), key=lambda kv: -kv[1])))
 
 
 def process_cpu_s(pid: int) -> float | None:
@@ -85,11 +92,12 @@ def main(workdir: str | None = None) -> dict:
     verdict = json.loads(report.read_text())["verdict"] if report.is_file() else None
     if report.is_file():
         shutil.copy2(report, ROOT / "results" / "reproduction.json")
-    job_s, job_cpu_s = job_seconds(clone, since=start)
+    job_s, job_cpu_s, by_rule = job_seconds(clone, since=start)
     out = {"full_study_s": t2 - t1, "full_study_s_stats": summary([t2 - t1]), "reproduce_setup_s": t1 - t0,
            "reproduce_setup_s_stats": summary([t1 - t0]),
            "full_study_ok": done.returncode == 0, "full_study_commit": commit, "full_study_reproduced": verdict,
            "study_job_minutes": job_s / 60, "study_job_cpu_minutes": job_cpu_s / 60,
+           "study_job_minutes_by_rule": by_rule,
            **({"study_snakemake_cpu_s": seen["cpu_s"]} if "cpu_s" in seen else {}),
            "full_study_how": "fresh clone of HEAD, make setup, then make reproduce (snakemake -c2 --forceall and the "
                              "comparison with the committed results); the steps of benchmarks/full_study.py"}

@@ -99,3 +99,45 @@ def test_paired_ratios_on_synthetic_timings():
 
 def test_summary():
     assert common.summary([3.0, 1.0, 2.0]) == {"median": 2.0, "min": 1.0, "max": 3.0, "n": 3}
+
+
+def test_goals_judge_each_figure_and_explain_a_miss_by_the_figures_behind_it():
+    """A study whose jobs took 40 job-minutes on 2 cores cannot finish in 10 min (the bound 20 min is named with
+    the largest rule); a cell solve whose factorisations alone exceed 1 s is explained by them; a column solve
+    under 30 s meets its goal; a figure not in the file is not judged; the overhead has before and after."""
+    from benchmarks import goals
+
+    by_rule = {"cell_point": 30.0, "cell_table": 10.0}
+    timing = {"assemble_s": 0.5, "solve_s": 1.5, "line_search_s": 0.2,
+              "linear": {"analyse_s": 0.4, "factor_s": 1.0, "triangular_s": 0.1, "factorisations": 5}}
+    figures = {"full_study_s": 1500.0, "study_job_minutes": 40.0, "study_job_cpu_minutes": 35.0, "study_job_minutes_by_rule": by_rule,
+               "column_solve_s": {"median": 18.0, "min": 17.0, "max": 19.0, "n": 3},
+               "cell_solve_median_s": 2.4, "cell_solve_timing": timing, "cell_solve_newton_iterations": 5,
+               "cell_solve_setup_s": 0.3, "job_overhead_s": 1.0, "workflow_parse_s": 1.5}
+    g = goals.assess(figures)
+    assert g["full_study_s"]["met"] is False and g["column_solve_s"]["met"] is True
+    assert "at least 20.0 min" in g["full_study_s"]["why"] and "cell_point 30.0" in g["full_study_s"]["why"]
+    assert "2.0 times less" in g["full_study_s"]["why"]
+    # set-up 0.3 + analysis 0.4 + 5 factorisations of 0.2 = 1.7 s against 1.0
+    assert g["cell_solve_median_s"]["met"] is False and "1.70 s against the goal's 1.0 s" in g["cell_solve_median_s"]["why"]
+    assert g["ring_solve_s"]["met"] is None and g["ring_solve_s"]["measured_s"] is None
+    assert g["job_overhead_s"]["before_s"] == 2.5 and g["job_overhead_s"]["after_s"] == 1.0
+    assert "why" not in g["column_solve_s"]
+
+
+def test_the_study_counts_its_jobs_by_rule(tmp_path):
+    """The run's job benchmarks summed per rule (``<rule>/<job>.tsv`` and ``<rule>.tsv``), files older than the
+    run left out."""
+    import os
+
+    from benchmarks import full_study
+
+    bench = tmp_path / "results" / "benchmarks"
+    (bench / "cell_point").mkdir(parents=True)
+    (bench / "cell_point" / "a.tsv").write_text("s\tcpu_time\n1200\t1100\n")
+    (bench / "cell_point" / "b.tsv").write_text("s\tcpu_time\n600\t500\n")
+    (bench / "cell_table.tsv").write_text("s\tcpu_time\n600\t590\n")
+    (bench / "old.tsv").write_text("s\tcpu_time\n6000\t6000\n")
+    os.utime(bench / "old.tsv", (1.0, 1.0))
+    wall, cpu, by_rule = full_study.job_seconds(tmp_path, since=100.0)
+    assert (wall, cpu) == (2400.0, 2190.0) and by_rule == {"cell_point": 30.0, "cell_table": 10.0}

@@ -1,0 +1,113 @@
+"""The speed goals of the study (a run from scratch in 10 minutes, and four solves), against the figures.
+
+``goals`` in the figures' file: for each goal the figure it reads, the measured value, the goal, whether it
+is met, and for a miss what bounds it, from figures measured with it (no number here but the goals):
+
+- ``full_study_s``: the jobs' own wall time (``study_job_minutes``) shared by two cores bounds the run from
+  below at ``study_job_minutes / 2``; the goal needs the jobs' work cut to ``2 x 10`` job-minutes, and the
+  rules that hold most of it are listed (``study_job_minutes_by_rule``, from the run's job benchmarks);
+- ``cell_solve_median_s`` and ``ring_solve_s``: the solve's set-up, its one symbolic analysis and its
+  Newton iterations, each costing its factorisation and assembly (``*_timing``);
+- ``job_overhead_s``: no goal; *before* is a ``run:`` job's start (the imports plus the workflow's parse,
+  ``workflow_parse_s``), *after* a ``script:`` job's (the imports only).
+
+The goals are the issue's; the verdict is recomputed from whatever figures the file holds, so an
+older figure keeps its older verdict until it is measured again.
+"""
+
+from __future__ import annotations
+
+import json
+
+from .common import record, target
+
+#: figure -> (goal in seconds, what it times)
+GOALS = {
+    "full_study_s": (600.0, "make reproduce from a fresh clone on 2 cores, the FE-true loops included"),
+    "column_solve_s": (30.0, "the jar's column check at its mesh (median)"),
+    "ring_solve_s": (10.0, "one ring solve at the default mesh (median)"),
+    "cell_solve_median_s": (1.0, "one cell solve at the default mesh (median)"),
+}
+CORES = 2
+
+
+def seconds(figures: dict, name: str) -> float | None:
+    """A figure in seconds: a number, or the median of ``{median, min, max, n}``; None when absent."""
+    value = figures.get(name)
+    if isinstance(value, dict):
+        value = value.get("median")
+    return float(value) if isinstance(value, (int, float)) else None
+
+
+def solve_split(timing: dict, iterations: int, setup_s: float | None) -> dict:
+    """A solve's seconds by part: set-up, the symbolic analysis, and per Newton iteration its factorisation
+    and the rest (assembly, line search, triangular solves)."""
+    lin = timing["linear"]
+    newton = timing["assemble_s"] + timing["solve_s"] + timing["line_search_s"] - lin["analyse_s"]
+    return {"setup_s": setup_s, "analysis_s": lin["analyse_s"], "iterations": iterations,
+            "per_iteration_s": newton / iterations, "factorisation_per_iteration_s": lin["factor_s"] / iterations}
+
+
+def study_bound(figures: dict) -> str:
+    jobs = figures.get("study_job_minutes")
+    if not isinstance(jobs, (int, float)):
+        return "study_job_minutes not measured"
+    run = seconds(figures, "full_study_s") / 60.0
+    top = ", ".join(f"{r} {m:.1f}" for r, m in list(figures.get("study_job_minutes_by_rule", {}).items())[:6])
+    return (f"the jobs took {jobs:.1f} job-minutes (CPU at least {figures.get('study_job_cpu_minutes', float('nan')):.1f}); "
+            f"on {CORES} cores that is at least {jobs / CORES:.1f} min of wall time (the run took {run:.1f}, the cores "
+            f"busy {100 * jobs / CORES / run:.0f} % of it), so 10 min needs the jobs' work cut to "
+            f"{CORES * GOALS['full_study_s'][0] / 60:.0f} job-minutes, {jobs / (CORES * GOALS['full_study_s'][0] / 60):.1f} "
+            f"times less." + (f" Largest rules (job-minutes): {top}" if top else ""))
+
+
+def solve_bound(split: dict, goal: float) -> str:
+    fixed = (split["setup_s"] or 0.0) + split["analysis_s"]
+    floor = fixed + split["iterations"] * split["factorisation_per_iteration_s"]
+    return (f"set-up {split['setup_s'] or 0.0:.2f} s and the symbolic analysis {split['analysis_s']:.2f} s, then "
+            f"{split['iterations']} Newton iterations at {split['per_iteration_s']:.3f} s, of which the factorisation "
+            f"{split['factorisation_per_iteration_s']:.3f} s: the factorisations and the fixed parts alone take "
+            f"{floor:.2f} s against the goal's {goal:.1f} s")
+
+
+def assess(figures: dict) -> dict:
+    """``goals``: per goal ``{figure, measured_s, goal_s, met, what, why}`` (``why`` only for a miss)."""
+    out = {}
+    for name, (goal, what) in GOALS.items():
+        value = seconds(figures, name)
+        entry = {"figure": name, "measured_s": value, "goal_s": goal, "what": what,
+                 "met": None if value is None else value <= goal}
+        if value is not None and value > goal:
+            if name == "full_study_s":
+                entry["why"] = study_bound(figures)
+            elif name == "cell_solve_median_s" and "cell_solve_timing" in figures:
+                entry["why"] = solve_bound(solve_split(figures["cell_solve_timing"], figures["cell_solve_newton_iterations"],
+                                                       figures.get("cell_solve_setup_s")), goal)
+            elif name == "ring_solve_s" and "ring_solve_timing" in figures:
+                entry["why"] = solve_bound(solve_split(figures["ring_solve_timing"], figures["ring_solve_newton_iterations"],
+                                                       figures.get("ring_solve_setup_s")), goal)
+        out[name] = entry
+    after, parse = seconds(figures, "job_overhead_s"), seconds(figures, "workflow_parse_s")
+    if after is not None and parse is not None:
+        out["job_overhead_s"] = {"figure": "job_overhead_s", "measured_s": after, "goal_s": None, "met": None,
+                                 "before_s": after + parse, "after_s": after,
+                                 "what": "median start of a job outside its work: before, a run: job (imports and the "
+                                         "workflow's parse); after, a script: job (imports only)"}
+    return out
+
+
+def main() -> dict:
+    path = target()
+    figures = json.loads(path.read_text()) if path.exists() else {}
+    goals = assess(figures)
+    for name, g in goals.items():
+        verdict = "no goal" if g["met"] is None and g["goal_s"] is None else (
+            "not measured" if g["met"] is None else ("met" if g["met"] else "missed"))
+        shown = "-" if g["measured_s"] is None else f"{g['measured_s']:.2f} s"
+        print(f"{name}: {shown} against {g['goal_s']} s: {verdict}" + (f" ({g['why']})" if g.get("why") else ""))
+    record({"goals": goals})
+    return goals
+
+
+if __name__ == "__main__":
+    main()
