@@ -177,4 +177,4 @@ def test_a_trial_column_gives_up_after_fe_loop_trial_max_cutbacks(monkeypatch):
     solve = column_solver(cfg, "jar", 25, ColumnSettings.from_config(cfg["column"]))
     with pytest.raises(RuntimeError, match="stop here"):
         solve({"H_over_L": [0.5, 1.0], "delta1_over_L": [0.02, 0.04]})
-    assert seen["max_cutbacks"] == cfg["fe_loop"]["trial_max_cutbacks"] == 3
+    assert seen["max_cutbacks"] == cfg["fe_loop"]["trial_max_cutbacks"] == 0

@@ -476,7 +476,7 @@ properties:
       goal_rms_mm: {type: number, exclusiveMinimum: 0.0, description: "... and their rms at most this"}
       min_improvement: {type: number, minimum: 0.0, maximum: 1.0, description: "stop when the rms falls by less than this fraction"}
       relaxation: {type: number, exclusiveMinimum: 0.0, maximum: 1.0, description: "fraction of each new correction taken (1: the plain fixed point)"}
-      trial_max_cutbacks: {type: integer, minimum: 0, maximum: 100, default: 3, description: "cut-backs a redesign's column may take before the loop gives it up and keeps the iterate before"}
+      trial_max_cutbacks: {type: integer, minimum: 0, maximum: 100, default: 0, description: "cut-backs a redesign's column may take before the loop gives it up and keeps the iterate before"}
       goals:
         type: object
         description: per design, [max, rms] (mm) replacing goal_max_mm and goal_rms_mm

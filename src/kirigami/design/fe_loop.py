@@ -55,7 +55,7 @@ class LoopSettings:
     goal_rms_mm: float = 0.5
     min_improvement: float = 0.05
     relaxation: float = 1.0
-    trial_max_cutbacks: int = 3  # cut-backs a redesign's column may take before it is given up
+    trial_max_cutbacks: int = 0  # cut-backs a redesign's column may take before it is given up
 
     @classmethod
     def from_config(cls, section: dict, name: str = "") -> "LoopSettings":

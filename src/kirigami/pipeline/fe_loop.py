@@ -81,8 +81,9 @@ def check_fe_rows(frame: pd.DataFrame, check: dict) -> FeRows:
 def column_solver(cfg: dict, name: str, n_phi: int, settings: ColumnSettings):
     """``solve(prediction) -> FeRows``: the column FE of a design's predicted rows (strips as predicted).
 
-    A trial column cuts back at most ``fe_loop.trial_max_cutbacks`` times: a redesign whose column cannot
-    reach ``Pbar`` soon is given up (the loop keeps the iterate before it; docs/model.md section 10)."""
+    A trial column cuts back at most ``fe_loop.trial_max_cutbacks`` times (default 0: at its first failed load
+    step): a redesign whose column cannot take the ramp's steps is given up and the loop keeps the iterate
+    before it (docs/model.md sections 8 and 10)."""
     trial_cutbacks = cfg.get("fe_loop", {}).get("trial_max_cutbacks", LoopSettings.trial_max_cutbacks)
 
     def solve(pred: dict) -> FeRows:
