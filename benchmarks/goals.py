@@ -53,7 +53,8 @@ def study_bound(figures: dict) -> str:
     if not isinstance(jobs, (int, float)):
         return "study_job_minutes not measured"
     run = seconds(figures, "full_study_s") / 60.0
-    top = ", ".join(f"{r} {m:.1f}" for r, m in list(figures.get("study_job_minutes_by_rule", {}).items())[:6])
+    by_rule = sorted(figures.get("study_job_minutes_by_rule", {}).items(), key=lambda kv: -kv[1])  # JSON keeps no order
+    top = ", ".join(f"{r} {m:.1f}" for r, m in by_rule[:6])
     return (f"the jobs took {jobs:.1f} job-minutes (CPU at least {figures.get('study_job_cpu_minutes', float('nan')):.1f}); "
             f"on {CORES} cores that is at least {jobs / CORES:.1f} min of wall time (the run took {run:.1f}, the cores "
             f"busy {100 * jobs / CORES / run:.0f} % of it), so 10 min needs the jobs' work cut to "

@@ -107,7 +107,7 @@ def test_goals_judge_each_figure_and_explain_a_miss_by_the_figures_behind_it():
     under 30 s meets its goal; a figure not in the file is not judged; the overhead has before and after."""
     from benchmarks import goals
 
-    by_rule = {"cell_point": 30.0, "cell_table": 10.0}
+    by_rule = {"cell_table": 10.0, "cell_point": 30.0}  # as a JSON file holds it: by name
     timing = {"assemble_s": 0.5, "solve_s": 1.5, "line_search_s": 0.2,
               "linear": {"analyse_s": 0.4, "factor_s": 1.0, "triangular_s": 0.1, "factorisations": 5}}
     figures = {"full_study_s": 1500.0, "study_job_minutes": 40.0, "study_job_cpu_minutes": 35.0, "study_job_minutes_by_rule": by_rule,
@@ -116,7 +116,7 @@ def test_goals_judge_each_figure_and_explain_a_miss_by_the_figures_behind_it():
                "cell_solve_setup_s": 0.3, "job_overhead_s": 1.0, "workflow_parse_s": 1.5}
     g = goals.assess(figures)
     assert g["full_study_s"]["met"] is False and g["column_solve_s"]["met"] is True
-    assert "at least 20.0 min" in g["full_study_s"]["why"] and "cell_point 30.0" in g["full_study_s"]["why"]
+    assert "at least 20.0 min" in g["full_study_s"]["why"] and "(job-minutes): cell_point 30.0, cell_table 10.0" in g["full_study_s"]["why"]
     assert "2.0 times less" in g["full_study_s"]["why"]
     # set-up 0.3 + analysis 0.4 + 5 factorisations of 0.2 = 1.7 s against 1.0
     assert g["cell_solve_median_s"]["met"] is False and "1.70 s against the goal's 1.0 s" in g["cell_solve_median_s"]["why"]
