@@ -1,7 +1,8 @@
 """The speed goals of the study (a run from scratch in 10 minutes, and four solves), against the figures.
 
-``goals`` in the figures' file: for each goal the figure it reads, the measured value, the goal, whether it
-is met, and for a miss what bounds it, from figures measured with it (no number here but the goals):
+``goals`` in the figures' file: for each goal the figure it reads, the measured value (median) and the range
+of its repeats, the goal, whether it is met (by the whole range, as the README's table judges), and for a
+miss what bounds it, from figures measured with it (no number here but the goals):
 
 - ``full_study_s``: the jobs' own wall time (``study_job_minutes``) shared by two cores bounds the run from
   below at ``study_job_minutes / 2``; the goal needs the jobs' work cut to ``2 x 10`` job-minutes, and the
@@ -21,13 +22,16 @@ import json
 
 from .common import record, target
 
-#: figure -> (goal in seconds, what it times)
+#: figure -> (goal in seconds, what it times); met only when the whole range of its repeats is (RANGES)
 GOALS = {
     "full_study_s": (600.0, "make reproduce from a fresh clone on 2 cores, the FE-true loops included"),
     "column_solve_s": (30.0, "the jar's column check at its mesh (median)"),
     "ring_solve_s": (10.0, "one ring solve at the default mesh (median)"),
     "cell_solve_median_s": (1.0, "one cell solve at the default mesh (median)"),
 }
+#: figure -> the ``{median, min, max, n}`` of its repeats
+RANGES = {"full_study_s": "full_study_s_stats", "column_solve_s": "column_solve_s", "ring_solve_s": "ring_solve_s_stats",
+          "cell_solve_median_s": "cell_solve_s"}
 CORES = 2
 
 
@@ -76,9 +80,11 @@ def assess(figures: dict) -> dict:
     out = {}
     for name, (goal, what) in GOALS.items():
         value = seconds(figures, name)
-        entry = {"figure": name, "measured_s": value, "goal_s": goal, "what": what,
-                 "met": None if value is None else value <= goal}
-        if value is not None and value > goal:
+        spread = figures.get(RANGES[name]) if isinstance(figures.get(RANGES[name]), dict) else {}
+        worst = float(spread.get("max", value)) if value is not None else None
+        entry = {"figure": name, "measured_s": value, "range_s": [spread.get("min", value), worst], "goal_s": goal,
+                 "what": what, "met": None if value is None else worst <= goal}
+        if value is not None and worst > goal:
             if name == "full_study_s":
                 entry["why"] = study_bound(figures)
             elif name == "cell_solve_median_s" and "cell_solve_timing" in figures:
@@ -102,10 +108,12 @@ def main() -> dict:
     figures = json.loads(path.read_text()) if path.exists() else {}
     goals = assess(figures)
     for name, g in goals.items():
-        verdict = "no goal" if g["met"] is None and g["goal_s"] is None else (
-            "not measured" if g["met"] is None else ("met" if g["met"] else "missed"))
-        shown = "-" if g["measured_s"] is None else f"{g['measured_s']:.2f} s"
-        print(f"{name}: {shown} against {g['goal_s']} s: {verdict}" + (f" ({g['why']})" if g.get("why") else ""))
+        if g["goal_s"] is None:
+            print(f"{name}: no goal; before {g['before_s']:.2f} s (a run: job), after {g['after_s']:.2f} s (a script: job)")
+            continue
+        verdict = "not measured" if g["met"] is None else ("met" if g["met"] else "missed")
+        shown = "-" if g["measured_s"] is None else f"{g['measured_s']:.2f} s [{g['range_s'][0]:.2f}, {g['range_s'][1]:.2f}]"
+        print(f"{name}: {shown} against {g['goal_s']:g} s: {verdict}" + (f" ({g['why']})" if g.get("why") else ""))
     record({"goals": goals})
     return goals
 

@@ -116,6 +116,10 @@ def test_goals_judge_each_figure_and_explain_a_miss_by_the_figures_behind_it():
                "cell_solve_setup_s": 0.3, "job_overhead_s": 1.0, "workflow_parse_s": 1.5}
     g = goals.assess(figures)
     assert g["full_study_s"]["met"] is False and g["column_solve_s"]["met"] is True
+    assert g["column_solve_s"]["range_s"] == [17.0, 19.0]
+    # met only by the whole range: a median under the goal with a repeat over it is not met
+    over = goals.assess({**figures, "column_solve_s": {"median": 18.0, "min": 17.0, "max": 31.0, "n": 3}})
+    assert over["column_solve_s"]["met"] is False
     assert "at least 20.0 min" in g["full_study_s"]["why"] and "(job-minutes): cell_point 30.0, cell_table 10.0" in g["full_study_s"]["why"]
     assert "2.0 times less" in g["full_study_s"]["why"]
     # set-up 0.3 + analysis 0.4 + 5 factorisations of 0.2 = 1.7 s against 1.0
