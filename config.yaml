@@ -195,7 +195,7 @@ fe_loop:                    # FE-true designs (rule fe_loop): correct each check
   goal_rms_mm: 0.5          # ... and their rms within this
   min_improvement: 0.05     # stop when the rms falls by less than 5 %
   relaxation: 1.0           # fraction of each new correction taken
-  trial_max_cutbacks: 0     # a redesign's column that cuts back more often is given up (the iterate before kept)
+  trial_max_cutbacks: 0     # cut-backs a redesign's column may take before it is given up (the iterate before kept; 0: at its first failed step)
   goals: {squash: [2.0, 1.0], calabash: [2.0, 1.0]}  # per design, [max, rms] (mm) replacing the two goals above
 
 path_check:                 # FE check of the path designs (issue 19): rules path_check_mesh, path_check, path_check_figure

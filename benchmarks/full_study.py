@@ -28,7 +28,7 @@ from .common import ROOT, record, summary
 
 
 def job_seconds(clone: Path, since: float) -> tuple[float, float, dict[str, float]]:
-    """Wall and CPU seconds summed over the jobs the run ran, and the wall minutes per rule (largest first): the
+    """Wall and CPU seconds summed over the jobs the run ran, and the wall minutes per rule: the
     benchmark files (``s``, ``cpu_time``; ``<rule>/<job>.tsv`` or ``<rule>.tsv``) written after ``since`` (the
     on-demand rules' committed files, such as the 3D check's, are not rerun)."""
     bench = clone / "results" / "benchmarks"
@@ -38,8 +38,7 @@ def job_seconds(clone: Path, since: float) -> tuple[float, float, dict[str, floa
     for f, r in zip(files, rows):
         rule = f.parent.name if f.parent != bench else f.stem
         by_rule[rule] = by_rule.get(rule, 0.0) + float(r["s"]) / 60.0
-    return (sum(float(r["s"]) for r in rows), sum(float(r["cpu_time"]) for r in rows),
-            dict(sorted(by_rule.items(), key=lambda kv: -kv[1])))
+    return sum(float(r["s"]) for r in rows), sum(float(r["cpu_time"]) for r in rows), by_rule
 
 
 def process_cpu_s(pid: int) -> float | None:

@@ -32,6 +32,8 @@ GOALS = {
 #: figure -> the ``{median, min, max, n}`` of its repeats
 RANGES = {"full_study_s": "full_study_s_stats", "column_solve_s": "column_solve_s", "ring_solve_s": "ring_solve_s_stats",
           "cell_solve_median_s": "cell_solve_s"}
+#: solve figure -> the prefix of its ``_timing``, ``_newton_iterations`` and ``_setup_s`` figures
+SOLVES = {"cell_solve_median_s": "cell_solve", "ring_solve_s": "ring_solve"}
 CORES = 2
 
 
@@ -56,14 +58,14 @@ def study_bound(figures: dict) -> str:
     jobs = figures.get("study_job_minutes")
     if not isinstance(jobs, (int, float)):
         return "study_job_minutes not measured"
-    run = seconds(figures, "full_study_s") / 60.0
+    run, goal = seconds(figures, "full_study_s") / 60.0, GOALS["full_study_s"][0] / 60.0
+    budget = CORES * goal  # job-minutes two fully busy cores do in the goal's time
     by_rule = sorted(figures.get("study_job_minutes_by_rule", {}).items(), key=lambda kv: -kv[1])  # JSON keeps no order
     top = ", ".join(f"{r} {m:.1f}" for r, m in by_rule[:6])
     return (f"the jobs took {jobs:.1f} job-minutes (CPU at least {figures.get('study_job_cpu_minutes', float('nan')):.1f}); "
             f"on {CORES} cores that is at least {jobs / CORES:.1f} min of wall time (the run took {run:.1f}, the cores "
-            f"busy {100 * jobs / CORES / run:.0f} % of it), so 10 min needs the jobs' work cut to "
-            f"{CORES * GOALS['full_study_s'][0] / 60:.0f} job-minutes, {jobs / (CORES * GOALS['full_study_s'][0] / 60):.1f} "
-            f"times less." + (f" Largest rules (job-minutes): {top}" if top else ""))
+            f"busy {100 * jobs / CORES / run:.0f} % of it), so {goal:.0f} min needs the jobs' work cut to "
+            f"{budget:.0f} job-minutes, {jobs / budget:.1f} times less." + (f" Largest rules (job-minutes): {top}" if top else ""))
 
 
 def solve_bound(split: dict, goal: float) -> str:
@@ -87,12 +89,10 @@ def assess(figures: dict) -> dict:
         if value is not None and worst > goal:
             if name == "full_study_s":
                 entry["why"] = study_bound(figures)
-            elif name == "cell_solve_median_s" and "cell_solve_timing" in figures:
-                entry["why"] = solve_bound(solve_split(figures["cell_solve_timing"], figures["cell_solve_newton_iterations"],
-                                                       figures.get("cell_solve_setup_s")), goal)
-            elif name == "ring_solve_s" and "ring_solve_timing" in figures:
-                entry["why"] = solve_bound(solve_split(figures["ring_solve_timing"], figures["ring_solve_newton_iterations"],
-                                                       figures.get("ring_solve_setup_s")), goal)
+            elif f"{SOLVES.get(name)}_timing" in figures:
+                prefix = SOLVES[name]
+                entry["why"] = solve_bound(solve_split(figures[f"{prefix}_timing"], figures[f"{prefix}_newton_iterations"],
+                                                       figures.get(f"{prefix}_setup_s")), goal)
         out[name] = entry
     after, parse = seconds(figures, "job_overhead_s"), seconds(figures, "workflow_parse_s")
     if after is not None and parse is not None:

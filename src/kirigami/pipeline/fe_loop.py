@@ -84,7 +84,7 @@ def column_solver(cfg: dict, name: str, n_phi: int, settings: ColumnSettings):
     A trial column cuts back at most ``fe_loop.trial_max_cutbacks`` times (default 0: at its first failed load
     step): a redesign whose column cannot take the ramp's steps is given up and the loop keeps the iterate
     before it (docs/model.md sections 8 and 10)."""
-    trial_cutbacks = cfg.get("fe_loop", {}).get("trial_max_cutbacks", LoopSettings.trial_max_cutbacks)
+    trial_cutbacks = LoopSettings.from_config(cfg["fe_loop"], name).trial_max_cutbacks
 
     def solve(pred: dict) -> FeRows:
         Hl, dl = np.asarray(pred["H_over_L"], float), np.asarray(pred["delta1_over_L"], float)
