@@ -49,6 +49,8 @@ solver:
   max_cutbacks: 12
   stall_step: 1.0e-3        # a line-search step shorter than this, ...
   stall_iterations: 3       # ... this many iterations in a row, fails the load step (it crawls to the admissible set's edge; 0: never)
+  chord_rtol: 1.0e-3        # below this residual (relative, as newton_rtol) an iteration reuses the step's last factorised tangent (0: never) ...
+  chord_contraction: 0.1    # ... while each such chord step shrinks the residual by this factor at least
 
 cell_grid:
   H_over_L: [0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0]

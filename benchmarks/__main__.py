@@ -21,6 +21,8 @@ BENCHMARKS = {
     "scaling": ("scaling", "time and memory against unknowns over 4 meshes", "repeats", True),
     "ring": ("ring_solve", "one ring solve (8 cells)", "repeats", True),
     "column": ("column", "the jar's column solve (minutes)", "repeats", False),
+    "chord": ("chord", "Newton's chord steps against plain Newton on a cell, a ring and the jar's column, paired",
+              "repeats", False),
     "study": ("full_study", "the whole study from scratch on a fresh clone (tens of minutes)", None, False),
     "dense_target": ("dense_target", "design time of a 200,000-point target against its 50-point version", "repeats", True),
     "overhead": ("job_overhead", "a workflow job's start and imports outside its work; the workflow parse", "repeats",

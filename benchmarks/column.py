@@ -12,18 +12,24 @@ from kirigami.models.column import solve_column
 from .common import ROOT, default_config, record, summary, timed
 
 
-def main(name: str = "jar", repeats: int = 1) -> dict:
-    cfg = default_config()
+def design_column(cfg: dict, name: str = "jar"):
+    """A zero-argument callable solving the committed design ``name``'s column as its column check does,
+    and the design's rows."""
     design = ROOT / "results" / "designs" / name
     n_phi = int(json.loads((design / "summary.json").read_text())["n_phi"])
     settings = ColumnSettings.from_config(cfg["column"])
     d = design_rows(design / "design.csv", None)
     Hl, dl = d["H_over_L"].to_numpy(), d["delta1_over_L"].to_numpy()
     removed = strip_rectangles(cfg, Hl, dl, strip_widths(d))
+    return (lambda: solve_column(cfg, Hl, dl, n_phi, mesh_factor=settings.mesh_factor_of(name), removed=removed,
+                                 top=settings.top, load_steps=settings.load_steps)), d, n_phi
+
+
+def main(name: str = "jar", repeats: int = 1) -> dict:
+    solve, d, n_phi = design_column(default_config(), name)
     times = []
     for _ in range(max(1, repeats)):
-        t, res = timed(solve_column, cfg, Hl, dl, n_phi, mesh_factor=settings.mesh_factor_of(name), removed=removed,
-                       top=settings.top, load_steps=settings.load_steps)
+        t, res = timed(solve)
         times.append(t)
     rec = res.record
     out = {"column_solve_s": summary(times), "column_solve_design": name, "column_solve_rows": int(len(d)),

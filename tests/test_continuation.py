@@ -10,7 +10,7 @@ from kirigami.fem.newton import NewtonSettings, newton
 from kirigami.fem.shifted_newton import ShiftedSolver, ShiftSettings, positive_definite
 
 METHODS = ["superlu"] + (["pardiso"] if linsolve.HAVE_PARDISO else [])
-SETTINGS = NewtonSettings(rtol=1e-10, max_iter=40)
+SETTINGS = NewtonSettings(rtol=1e-10, max_iter=40, chord_rtol=0.0)  # plain Newton: every iteration a tangent
 
 
 class DoubleWell:

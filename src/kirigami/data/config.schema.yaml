@@ -125,6 +125,8 @@ properties:
       max_cutbacks: {type: integer, minimum: 0, maximum: 100, description: "cut-backs allowed over a solve"}
       stall_step: {type: number, exclusiveMinimum: 0, maximum: 0.5, default: 1.0e-3, description: "a line-search step shorter than this counts towards a stall"}
       stall_iterations: {type: integer, minimum: 0, maximum: 100, default: 3, description: "iterations in a row with steps below stall_step that fail a load step (0: never)"}
+      chord_rtol: {type: number, minimum: 0, maximum: 0.1, default: 1.0e-3, description: "relative residual below which a Newton iteration reuses the load step's last factorised tangent (a chord step; 0: never)"}
+      chord_contraction: {type: number, exclusiveMinimum: 0, exclusiveMaximum: 1, default: 0.1, description: "a chord step follows another only if the last shrank the residual by this factor at least"}
 
   cell_grid:
     type: object

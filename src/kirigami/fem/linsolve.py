@@ -124,6 +124,10 @@ class Pardiso:
     def solve(self, b: np.ndarray) -> np.ndarray:
         return self._call(33, self._data, b)
 
+    @property
+    def factored(self) -> bool:
+        return self._data is not None
+
     def release(self) -> None:
         """Free PARDISO's internal memory (phase -1)."""
         if self.pt.any():
@@ -142,9 +146,10 @@ class DirectSolver:
 
     ``timing``: seconds in the symbolic analysis (once per pattern), the
     numerical factorisations and the triangular solves, how many factorisations
-    (SuperLU does all three in one call, booked as factorisation) and how many
+    (SuperLU does all three in one call, booked as factorisation), how many
     of them were Cholesky (PARDISO, ``cholesky``; a failed Cholesky attempt's
-    time is booked as factorisation too).
+    time is booked as factorisation too) and how many solves reused the last
+    factorisation (``reuses``: :meth:`resolve`, Newton's chord steps).
     """
 
     def __init__(self, method: str = "auto"):
@@ -152,7 +157,9 @@ class DirectSolver:
         self._pattern = None  # (indptr, indices) of the last K
         self._pardiso: Pardiso | None = None
         self._mtype = Pardiso.POSITIVE_DEFINITE  # until a tangent of the sequence is indefinite
-        self.timing = {"analyse_s": 0.0, "factor_s": 0.0, "triangular_s": 0.0, "factorisations": 0, "cholesky": 0}
+        self._lu = None  # SuperLU's last factorisation
+        self.timing = {"analyse_s": 0.0, "factor_s": 0.0, "triangular_s": 0.0, "factorisations": 0, "cholesky": 0,
+                       "reuses": 0}
 
     def __call__(self, K, b: np.ndarray) -> np.ndarray:
         """``K``: a :class:`kirigami.fem.assembly.SymmetricMatrix` (upper triangle) or a full scipy matrix."""
@@ -160,11 +167,27 @@ class DirectSolver:
         if self.method == "superlu":
             full = K.full() if hasattr(K, "upper") else K
             t0 = time.perf_counter()
-            x = spla.splu(full.tocsc(), permc_spec="MMD_AT_PLUS_A").solve(b)
+            self._lu = spla.splu(full.tocsc(), permc_spec="MMD_AT_PLUS_A")
+            x = self._lu.solve(b)
             self.timing["factor_s"] += time.perf_counter() - t0
             return x
         U = K.upper if hasattr(K, "upper") else sp.triu(K, format="csr")
         return self._solve_pardiso(U, b)
+
+    def resolve(self, b: np.ndarray) -> np.ndarray:
+        """``x = K^-1 b`` with the last factored ``K`` (triangular solves only): a chord step of Newton's."""
+        t0 = time.perf_counter()
+        if self.method == "superlu":
+            if self._lu is None:
+                raise RuntimeError("resolve before any factorisation")
+            x = self._lu.solve(b)
+        else:
+            if self._pardiso is None or not self._pardiso.factored:
+                raise RuntimeError("resolve before any factorisation")
+            x = self._pardiso.solve(b)
+        self.timing["reuses"] += 1
+        self.timing["triangular_s"] += time.perf_counter() - t0
+        return x
 
     def _same_pattern(self, U) -> bool:
         if self._pattern is None:

@@ -14,7 +14,11 @@ starts with ``load_steps`` equal increments, grows the increment after easy
 steps, halves the increment it tried after a failed one (the *cut-back*; not the
 running increment, which after easy steps can exceed what is left to a stop or
 the full load, so halving it could retry the same load from the same state),
-and predicts each step's start by extrapolating the last two converged states.  A step short of the full
+and predicts each step's start by extrapolating the last two converged states.  Close to convergence
+(``|r| <= chord_rtol`` times the force scale) an iteration reuses the step's last factorised tangent
+instead of assembling and factoring a new one (a *chord* step: triangular solves only), for as long as each
+such step shrinks the residual by ``chord_contraction`` at least; the converged state is the same to the
+tolerance, since only the residual decides convergence.  A step short of the full
 load is only a way to the next one, so it stops at the looser ``path_rtol``; the
 last step converges to ``rtol``.  A ramp may be given *stops*: load factors it
 must land on (an increment never steps over one), where it converges to ``rtol``
@@ -48,6 +52,8 @@ class NewtonSettings:
     path_rtol: float = 1e-5
     stall_step: float = 1e-3
     stall_iterations: int = 3  # 0: never stop a step for stalling
+    chord_rtol: float = 1e-3  # reuse the last factorisation below this relative residual (0: never)
+    chord_contraction: float = 0.1  # ... while each reuse shrinks the residual by this factor at least
 
     @classmethod
     def from_config(cls, solver: dict) -> "NewtonSettings":
@@ -61,6 +67,8 @@ class NewtonSettings:
             path_rtol=solver.get("path_rtol", cls.path_rtol),
             stall_step=solver.get("stall_step", cls.stall_step),
             stall_iterations=solver.get("stall_iterations", cls.stall_iterations),
+            chord_rtol=solver.get("chord_rtol", cls.chord_rtol),
+            chord_contraction=solver.get("chord_contraction", cls.chord_contraction),
         )
 
 
@@ -91,61 +99,76 @@ def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict,
     Each iteration: the tangent ``K`` at ``z``, ``p = -K^-1 r``, then the line
     search ``z + alpha p``.  The full step's energy comes with its gradient, so an
     accepted full step (the usual case) hands the next iteration its residual
-    and costs no separate energy evaluation.
+    and costs no separate energy evaluation.  A chord iteration (``|r| <=
+    chord_rtol * force_scale``, and the previous chord step, if the last was one,
+    shrank ``|r|`` by ``chord_contraction``) takes ``p = -K_last^-1 r`` with the
+    step's last factorised tangent: it converges linearly, at a rate of the
+    tangent's change since, which this close to the solution is small.
+    ``iterations`` and ``max_iter`` count both kinds.
     """
     gradient, tangent = gradient_and_tangent(problem)
+    reuse = getattr(solver, "resolve", None) if s.chord_rtol > 0 else None
     scale = problem.force_scale
     t0 = time.perf_counter()
     Pi, r = gradient(z, load)
     timing["assemble_s"] += time.perf_counter() - t0
     stalled = 0  # iterations in a row whose accepted step was shorter than stall_step
-    for it in range(s.max_iter + 1):
+    it = 0
+    factored = False  # a tangent of this step has been factorised
+    chord_from = None  # |r| before the last iteration, when it was a chord step
+    while True:
         rnorm = float(np.linalg.norm(r))
         if not np.isfinite(Pi) or not np.isfinite(rnorm):
             return False, z, it, rnorm, "non-finite energy or residual"
         if rnorm <= s.rtol * scale:
             return True, z, it, rnorm, ""
+        chord = (reuse is not None and factored and rnorm <= s.chord_rtol * scale
+                 and (chord_from is None or rnorm <= s.chord_contraction * chord_from))
         if it == s.max_iter:
             break
+        it += 1
         t0 = time.perf_counter()
-        K = tangent(z, load)
+        if not chord:
+            K = tangent(z, load)
         t1 = time.perf_counter()
         timing["assemble_s"] += t1 - t0
         try:
-            p = solver(K, -r)
+            p = reuse(-r) if chord else solver(K, -r)
         except MemoryError:
             raise
         except Exception as e:  # a singular or broken tangent (SuperLU, PARDISO): a failed step, not a crash
             timing["solve_s"] += time.perf_counter() - t1
-            return False, z, it + 1, rnorm, f"linear solve failed ({type(e).__name__}: {e})"
+            return False, z, it, rnorm, f"linear solve failed ({type(e).__name__}: {e})"
         t2 = time.perf_counter()
         timing["solve_s"] += t2 - t1
+        chord_from = rnorm if chord else None
+        factored = factored or not chord
         if not np.all(np.isfinite(p)):
-            return False, z, it + 1, rnorm, "linear solve failed"
+            return False, z, it, rnorm, "linear solve failed"
         slope = float(r @ p)
         if slope >= 0.0:
-            return False, z, it + 1, rnorm, "tangent not positive definite along the Newton direction"
+            return False, z, it, rnorm, "tangent not positive definite along the Newton direction"
         alpha = 1.0
         Pi_new, r_new = gradient(z + p, load)
         while not (np.isfinite(Pi_new) and Pi_new <= Pi + 1e-4 * alpha * slope + 1e-12 * abs(Pi)):
             alpha *= 0.5
             if alpha < 1e-8:
                 timing["line_search_s"] += time.perf_counter() - t2
-                return False, z, it + 1, rnorm, "line search found no admissible descent"
+                return False, z, it, rnorm, "line search found no admissible descent"
             Pi_new, r_new = problem.energy(z + alpha * p, load), None
         z = z + alpha * p
-        log.info("  load %.4f iteration %d: |r| = %.2e, step %.3g", load, it + 1, rnorm, alpha)
+        log.info("  load %.4f iteration %d%s: |r| = %.2e, step %.3g", load, it, " (chord)" if chord else "", rnorm, alpha)
         stalled = stalled + 1 if alpha < s.stall_step else 0
         if s.stall_iterations and stalled >= s.stall_iterations:
             timing["line_search_s"] += time.perf_counter() - t2
-            return False, z, it + 1, rnorm, (f"line search stalled (steps below {s.stall_step:g} for "
-                                              f"{s.stall_iterations} iterations)")
+            return False, z, it, rnorm, (f"line search stalled (steps below {s.stall_step:g} for "
+                                         f"{s.stall_iterations} iterations)")
         if r_new is None:
             Pi, r = gradient(z, load)
         else:
             Pi, r = Pi_new, r_new
         timing["line_search_s"] += time.perf_counter() - t2
-    return False, z, s.max_iter, rnorm, f"no convergence in {s.max_iter} iterations"
+    return False, z, it, rnorm, f"no convergence in {s.max_iter} iterations"
 
 
 def load_stops(stops) -> np.ndarray:
