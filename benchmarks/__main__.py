@@ -49,7 +49,7 @@ def parser() -> argparse.ArgumentParser:
         prog="python -m benchmarks", formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Run the benchmarks and record their figures.",
         epilog=f"benchmarks:\n{listing}\n\ndefault: {' '.join(DEFAULT)}")
-    p.add_argument("names", nargs="*", metavar="NAME", help="benchmarks to run (default: all but column and study)")
+    p.add_argument("names", nargs="*", metavar="NAME", help="benchmarks to run (default: all but column, chord and study)")
     p.add_argument("--repeat", type=int, default=None, metavar="N",
                    help="repeats of each timed benchmark (default: each benchmark's own)")
     where = p.add_mutually_exclusive_group()

@@ -7,8 +7,8 @@ miss what bounds it, from figures measured with it (no number here but the goals
 - ``full_study_s``: the jobs' own wall time (``study_job_minutes``) shared by two cores bounds the run from
   below at ``study_job_minutes / 2``; the goal needs the jobs' work cut to ``2 x 10`` job-minutes, and the
   rules that hold most of it are listed (``study_job_minutes_by_rule``, from the run's job benchmarks);
-- ``cell_solve_median_s`` and ``ring_solve_s``: the solve's set-up, its one symbolic analysis and its
-  Newton iterations, each costing its factorisation and assembly (``*_timing``);
+- ``cell_solve_median_s`` and ``ring_solve_s``: the solve's set-up, its one symbolic analysis, its
+  factorisations (the chord steps reuse one) and the rest of its Newton iterations (``*_timing``);
 - ``job_overhead_s``: no goal; *before* is a ``run:`` job's start (the imports plus the workflow's parse,
   ``workflow_parse_s``), *after* a ``script:`` job's (the imports only).
 
@@ -46,12 +46,14 @@ def seconds(figures: dict, name: str) -> float | None:
 
 
 def solve_split(timing: dict, iterations: int, setup_s: float | None) -> dict:
-    """A solve's seconds by part: set-up, the symbolic analysis, and per Newton iteration its factorisation
-    and the rest (assembly, line search, triangular solves)."""
+    """A solve's seconds by part: set-up, the symbolic analysis, the factorisations (how many, and the chord
+    steps that reused one instead), and per Newton iteration the rest (assembly, line search, triangular
+    solves)."""
     lin = timing["linear"]
     newton = timing["assemble_s"] + timing["solve_s"] + timing["line_search_s"] - lin["analyse_s"]
     return {"setup_s": setup_s, "analysis_s": lin["analyse_s"], "iterations": iterations,
-            "per_iteration_s": newton / iterations, "factorisation_per_iteration_s": lin["factor_s"] / iterations}
+            "factorisations": lin["factorisations"], "reuses": lin.get("reuses", 0), "factor_s": lin["factor_s"],
+            "other_per_iteration_s": (newton - lin["factor_s"]) / iterations}
 
 
 def study_bound(figures: dict) -> str:
@@ -70,11 +72,13 @@ def study_bound(figures: dict) -> str:
 
 def solve_bound(split: dict, goal: float) -> str:
     fixed = (split["setup_s"] or 0.0) + split["analysis_s"]
-    floor = fixed + split["iterations"] * split["factorisation_per_iteration_s"]
+    floor = fixed + split["factor_s"]
+    n = split["factorisations"]
     return (f"set-up {split['setup_s'] or 0.0:.2f} s and the symbolic analysis {split['analysis_s']:.2f} s, then "
-            f"{split['iterations']} Newton iterations at {split['per_iteration_s']:.3f} s, of which the factorisation "
-            f"{split['factorisation_per_iteration_s']:.3f} s: the factorisations and the fixed parts alone take "
-            f"{floor:.2f} s against the goal's {goal:.1f} s")
+            f"{split['iterations']} Newton iterations: {n} factorised tangents at {split['factor_s'] / n:.3f} s each "
+            f"and {split['reuses']} chord steps reusing one, the rest {split['other_per_iteration_s']:.3f} s per "
+            f"iteration: the factorisations and the fixed parts alone take {floor:.2f} s against the goal's "
+            f"{goal:.1f} s")
 
 
 def assess(figures: dict) -> dict:

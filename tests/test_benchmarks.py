@@ -56,7 +56,7 @@ def test_a_subset_runs_only_those_in_order(calls, tmp_path):
 
 def test_default_is_all_but_the_long_ones(calls):
     runner.main([])
-    assert [n for n, _ in calls] == [n for n in runner.BENCHMARKS if n not in ("study", "column")]
+    assert [n for n, _ in calls] == [n for n in runner.BENCHMARKS if n not in ("study", "column", "chord")]
     assert all(kw == {} for _, kw in calls)  # each benchmark's own repeats
     assert common.LOCAL_OUT.exists() and not common.OUT.exists()
 
@@ -124,6 +124,10 @@ def test_goals_judge_each_figure_and_explain_a_miss_by_the_figures_behind_it():
     assert "2.0 times less" in g["full_study_s"]["why"]
     # set-up 0.3 + analysis 0.4 + 5 factorisations of 0.2 = 1.7 s against 1.0
     assert g["cell_solve_median_s"]["met"] is False and "1.70 s against the goal's 1.0 s" in g["cell_solve_median_s"]["why"]
+    # two of the five iterations chord steps: three factorisations hold the same 1.0 s
+    lin = {**timing["linear"], "factorisations": 3, "reuses": 2}
+    chord = goals.assess({**figures, "cell_solve_timing": {**timing, "linear": lin}})["cell_solve_median_s"]["why"]
+    assert "3 factorised tangents at 0.333 s each and 2 chord steps" in chord and "1.70 s against" in chord
     assert g["ring_solve_s"]["met"] is None and g["ring_solve_s"]["measured_s"] is None
     assert g["job_overhead_s"]["before_s"] == 2.5 and g["job_overhead_s"]["after_s"] == 1.0
     assert "why" not in g["column_solve_s"]

@@ -47,6 +47,17 @@ def test_table_within_and_out_of_tolerance():
     assert not compare_table(b"a\n1\n", b"a\n1\n2\n", TOL)["ok"]
 
 
+def test_a_relative_change_is_compared_as_the_ratio_it_was_made_from():
+    """``rel_eps = eps / eps_ref - 1`` near zero: 4e-9 on it is the strains' 1e-8 round-off (reproduced), 1e-5 is
+    not, though both are far over 1e-6 of the value itself."""
+    ref = b"size_factor,eps,rel_eps\n1,0.06238,-0.00121\n"
+    near = b"size_factor,eps,rel_eps\n1,0.06238,-0.001209996\n"
+    off = b"size_factor,eps,rel_eps\n1,0.06238,-0.00120\n"
+    assert compare_table(near, ref, TOL)["ok"]
+    r = compare_table(off, ref, TOL)
+    assert not r["ok"] and r["columns"]["rel_eps"]["max_abs_diff"] == pytest.approx(1e-5)
+
+
 def test_record_leaves_and_run_properties():
     ref = {"eps_phi": 0.4, "rows": [{"H": 1.0}, {"H": 2.0}], "wall_time_s": 3.0, "target": {"path": "a.csv"},
            "status": "converged"}

@@ -18,7 +18,9 @@ alike when its key columns reproduce and its distances agree within ``design_mm`
 (:func:`table_distances_agree`).  On another machine the FE's round-off differs (1e-16 absolute, up to
 1e-8 relative), and that is what moves the designs there.  A CSV table is compared column by column (same columns, same
 rows): for every numeric column the largest absolute and relative difference, for a text column
-the number of cells that differ.  A JSON record is flattened to its leaves (``a.b[2].c``) and compared
+the number of cells that differ.  A column holding a relative change (:data:`RELATIVE`, ``rel_*``: ``x / x_ref -
+1``) is compared as the ratio ``x / x_ref`` it was made from, ``1 + rel``: close to zero, its own relative
+difference measures nothing but the tolerance of ``x`` and ``x_ref`` over its size.  A JSON record is flattened to its leaves (``a.b[2].c``) and compared
 leaf by leaf.  Keys that hold timings, dates, paths, hashes or versions are left out of the comparison
 (:data:`UNCOMPARED`): they are properties of the run, not of the result.  So are the solver's counts
 (Newton iterations, load steps, cut-backs, factorisations): the cost of reaching a state, which a change
@@ -44,6 +46,10 @@ UNCOMPARED = re.compile(r"(^|_|\.)(time|times|timing|wall|seconds|elapsed|date|c
                         r"host|machine|version|versions|python|platform|log|how|newton_iterations|cutbacks|"
                         r"load_steps|factorisations|cholesky)(_|$|\.)|_s$|_s_stats$",
                         re.IGNORECASE)
+
+
+#: a CSV column that holds a relative change ``x / x_ref - 1``: compared as ``1 + rel``
+RELATIVE = re.compile(r"^rel_")
 
 
 #: the keys of a design's ``summary.json`` that measure how far it lands from its target (mm)
@@ -95,6 +101,8 @@ def compare_table(computed: bytes, reference: bytes, tol: Tolerance) -> dict:
             x, y = a[c], b[c]
             if x.dtype.kind in "fiub" and y.dtype.kind in "fiub":
                 xa, ya = x.to_numpy(float), y.to_numpy(float)
+                if RELATIVE.match(str(c)):
+                    xa, ya = 1.0 + xa, 1.0 + ya
                 d_abs, d_rel = _differences(xa, ya)
                 ok = bool(tol.close(xa, ya).all())
                 columns[str(c)] = {"ok": ok, "max_abs_diff": d_abs, "max_rel_diff": d_rel}
