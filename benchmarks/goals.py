@@ -76,7 +76,7 @@ def solve_bound(split: dict, goal: float) -> str:
     n = split["factorisations"]
     return (f"set-up {split['setup_s'] or 0.0:.2f} s and the symbolic analysis {split['analysis_s']:.2f} s, then "
             f"{split['iterations']} Newton iterations: {n} factorised tangents at {split['factor_s'] / n:.3f} s each "
-            f"and {split['reuses']} chord steps reusing one, the rest {split['other_per_iteration_s']:.3f} s per "
+            f"and {split['reuses']} chord step{'' if split['reuses'] == 1 else 's'} reusing one, the rest {split['other_per_iteration_s']:.3f} s per "
             f"iteration: the factorisations and the fixed parts alone take {floor:.2f} s against the goal's "
             f"{goal:.1f} s")
 
