@@ -89,6 +89,24 @@ def test_a_chord_step_that_does_not_contract_enough_is_followed_by_a_new_tangent
     assert all(not (a == b == "chord") for a, b in zip(solver.kinds, solver.kinds[1:]))
 
 
+class Uphill(Logged):
+    """A reused factorisation that points uphill, as a stale tangent far from the state can."""
+
+    def resolve(self, b):
+        return -super().resolve(b)
+
+
+def test_a_chord_direction_that_does_not_descend_is_dropped_for_a_new_tangent():
+    s = NewtonSettings(rtol=1e-12, max_iter=60, chord_rtol=1.0, chord_contraction=0.5)
+    solver = Uphill()
+    ok, z, its, res, reason = newton(Quartic(), np.zeros(6), 1.0, s, _timing(), solver)
+    assert ok, reason
+    assert "chord" in solver.kinds
+    assert all(b == "tangent" for a, b in zip(solver.kinds, solver.kinds[1:]) if a == "chord")
+    plain = newton(Quartic(), np.zeros(6), 1.0, replace(s, chord_rtol=0.0), _timing(), linsolve.DirectSolver("superlu"))
+    assert np.allclose(z, plain[1], rtol=0, atol=1e-11)
+
+
 @pytest.mark.parametrize("method", METHODS)
 def test_resolve_reuses_the_last_factorisation_and_refuses_before_one(method):
     K = sp.csr_matrix(np.array([[4.0, 1.0, 0.0], [1.0, 3.0, 0.5], [0.0, 0.5, 2.0]]))

@@ -103,7 +103,9 @@ def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict,
     chord_rtol * force_scale``, and the previous chord step, if the last was one,
     shrank ``|r|`` by ``chord_contraction``) takes ``p = -K_last^-1 r`` with the
     step's last factorised tangent: it converges linearly, at a rate of the
-    tangent's change since, which this close to the solution is small.
+    tangent's change since, which this close to the solution is small.  A chord
+    direction that does not descend, or whose line search finds no admissible
+    step, is dropped and the iteration taken again with a new tangent.
     ``iterations`` and ``max_iter`` count both kinds.
     """
     gradient, tangent = gradient_and_tangent(problem)
@@ -116,13 +118,14 @@ def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict,
     it = 0
     factored = False  # a tangent of this step has been factorised
     chord_from = None  # |r| before the last iteration, when it was a chord step
+    fresh = False  # the last chord direction was dropped: the next iteration takes a new tangent
     while True:
         rnorm = float(np.linalg.norm(r))
         if not np.isfinite(Pi) or not np.isfinite(rnorm):
             return False, z, it, rnorm, "non-finite energy or residual"
         if rnorm <= s.rtol * scale:
             return True, z, it, rnorm, ""
-        chord = (reuse is not None and factored and rnorm <= s.chord_rtol * scale
+        chord = (reuse is not None and factored and not fresh and rnorm <= s.chord_rtol * scale
                  and (chord_from is None or rnorm <= s.chord_contraction * chord_from))
         if it == s.max_iter:
             break
@@ -142,20 +145,27 @@ def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict,
         t2 = time.perf_counter()
         timing["solve_s"] += t2 - t1
         chord_from = rnorm if chord else None
-        factored = factored or not chord
-        if not np.all(np.isfinite(p)):
-            return False, z, it, rnorm, "linear solve failed"
-        slope = float(r @ p)
-        if slope >= 0.0:
-            return False, z, it, rnorm, "tangent not positive definite along the Newton direction"
+        factored, fresh = factored or not chord, False
+        slope = float(r @ p) if np.all(np.isfinite(p)) else np.nan
+        if not slope < 0.0:
+            if chord:
+                fresh = True
+                continue
+            return False, z, it, rnorm, ("linear solve failed" if np.isnan(slope) else
+                                         "tangent not positive definite along the Newton direction")
         alpha = 1.0
         Pi_new, r_new = gradient(z + p, load)
         while not (np.isfinite(Pi_new) and Pi_new <= Pi + 1e-4 * alpha * slope + 1e-12 * abs(Pi)):
             alpha *= 0.5
             if alpha < 1e-8:
-                timing["line_search_s"] += time.perf_counter() - t2
-                return False, z, it, rnorm, "line search found no admissible descent"
+                break
             Pi_new, r_new = problem.energy(z + alpha * p, load), None
+        if alpha < 1e-8:
+            timing["line_search_s"] += time.perf_counter() - t2
+            if chord:
+                fresh = True
+                continue
+            return False, z, it, rnorm, "line search found no admissible descent"
         z = z + alpha * p
         log.info("  load %.4f iteration %d%s: |r| = %.2e, step %.3g", load, it, " (chord)" if chord else "", rnorm, alpha)
         stalled = stalled + 1 if alpha < s.stall_step else 0
