@@ -59,7 +59,7 @@ set-resources:
   cell_table_fitted: {mem_mb: 1200}
   fig2a_fitted: {mem_mb: 1200}
   strip_calibration: {mem_mb: 1100}
-  strip_gent: {mem_mb: 1200}
+  strip_gent: {mem_mb: 1300}
   two_shape_design: {mem_mb: 1300}
   two_shape_figure: {mem_mb: 1400}
   inflation_figure: {mem_mb: 1400}

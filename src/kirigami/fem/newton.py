@@ -93,6 +93,21 @@ def gradient_and_tangent(problem):
     return (lambda z, load: problem.assemble(z, load)[:2]), (lambda z, load: problem.assemble(z, load)[2])
 
 
+def line_search(problem, gradient, z: np.ndarray, p: np.ndarray, load: float, Pi: float, slope: float):
+    """Backtracking (Armijo) along ``p``: the first ``alpha = 1, 1/2, 1/4, ...`` with
+    ``Pi(z + alpha p) <= Pi(z) + 1e-4 alpha r.p`` (and finite); ``(alpha, Pi_new, r_new)``, ``r_new`` the
+    gradient when the full step was accepted (it comes with its energy), else None; ``(None, None, None)``
+    when no ``alpha >= 1e-8`` is admissible."""
+    alpha = 1.0
+    Pi_new, r_new = gradient(z + p, load)
+    while not (np.isfinite(Pi_new) and Pi_new <= Pi + 1e-4 * alpha * slope + 1e-12 * abs(Pi)):
+        alpha *= 0.5
+        if alpha < 1e-8:
+            return None, None, None
+        Pi_new, r_new = problem.energy(z + alpha * p, load), None
+    return alpha, Pi_new, r_new
+
+
 def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict, solver):
     """Solve one load step from ``z``; returns ``(converged, z, iterations, residual, reason)``.
 
@@ -153,14 +168,8 @@ def newton(problem, z: np.ndarray, load: float, s: NewtonSettings, timing: dict,
                 continue
             return False, z, it, rnorm, ("linear solve failed" if np.isnan(slope) else
                                          "tangent not positive definite along the Newton direction")
-        alpha = 1.0
-        Pi_new, r_new = gradient(z + p, load)
-        while not (np.isfinite(Pi_new) and Pi_new <= Pi + 1e-4 * alpha * slope + 1e-12 * abs(Pi)):
-            alpha *= 0.5
-            if alpha < 1e-8:
-                break
-            Pi_new, r_new = problem.energy(z + alpha * p, load), None
-        if alpha < 1e-8:
+        alpha, Pi_new, r_new = line_search(problem, gradient, z, p, load, Pi, slope)
+        if alpha is None:
             timing["line_search_s"] += time.perf_counter() - t2
             if chord:
                 fresh = True
