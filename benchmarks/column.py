@@ -13,8 +13,8 @@ from .common import ROOT, default_config, record, summary, timed
 
 
 def design_column(cfg: dict, name: str = "jar"):
-    """A zero-argument callable solving the committed design ``name``'s column as its column check does,
-    and the design's rows."""
+    """``(solve, rows, n_phi)``: a zero-argument callable solving the committed design ``name``'s column as
+    its column check does, the design's rows and its ``n_phi``."""
     design = ROOT / "results" / "designs" / name
     n_phi = int(json.loads((design / "summary.json").read_text())["n_phi"])
     settings = ColumnSettings.from_config(cfg["column"])

@@ -176,15 +176,11 @@ class DirectSolver:
 
     def resolve(self, b: np.ndarray) -> np.ndarray:
         """``x = K^-1 b`` with the last factored ``K`` (triangular solves only): a chord step of Newton's."""
+        factor = self._lu if self.method == "superlu" else self._pardiso
+        if factor is None or (factor is self._pardiso and not factor.factored):
+            raise RuntimeError("resolve before any factorisation")
         t0 = time.perf_counter()
-        if self.method == "superlu":
-            if self._lu is None:
-                raise RuntimeError("resolve before any factorisation")
-            x = self._lu.solve(b)
-        else:
-            if self._pardiso is None or not self._pardiso.factored:
-                raise RuntimeError("resolve before any factorisation")
-            x = self._pardiso.solve(b)
+        x = factor.solve(b)
         self.timing["reuses"] += 1
         self.timing["triangular_s"] += time.perf_counter() - t0
         return x
