@@ -17,8 +17,8 @@ import time
 
 from .common import ROOT, record, summary
 
-STAGES = ("cells", "ring", "sensitivity", "strip", "supercells", "figures", "design", "removal", "column", "fe_loop",
-          "render")
+STAGES = ("cells", "ring", "sensitivity", "strip", "supercells", "tables", "figures", "design", "removal", "column",
+          "fe_loop", "render")
 
 
 def wall(cmd: list[str]) -> float:
@@ -38,7 +38,7 @@ def main(repeats: int = 3) -> dict:
     out = {"job_overhead_s": statistics.median(every), "job_overhead_s_stats": summary(every),
            "job_overhead_by_stage_s": {s: statistics.median(ts) for s, ts in by_stage.items()},
            "workflow_parse_s": statistics.median(parse), "workflow_parse_s_stats": summary(parse),
-           "job_overhead_how": "python -c 'import kirigami.pipeline.<stage>' over the 11 stages; workflow_parse_s: "
+           "job_overhead_how": "python -c 'import kirigami.pipeline.<stage>' over the 12 stages; workflow_parse_s: "
                                "snakemake --list-rules (what a run: job paid on top)"}
     print(f"job overhead: median {out['job_overhead_s']:.2f} s [{min(every):.2f}, {max(every):.2f}] over "
           f"{len(every)} imports; a run: job paid {out['workflow_parse_s']:.2f} s more (the workflow's parse)")

@@ -10,7 +10,6 @@ import yaml
 
 from kirigami.models import cell
 from kirigami.geometry import sheet as geometry
-from kirigami.geometry.mesh import load_mesh
 from kirigami.inputs.sections import cell_params_mm
 from kirigami.pipeline import cells
 
@@ -115,18 +114,16 @@ def test_superlu_and_pardiso_give_the_same_cell(cfg):
 
 
 def test_the_field_rule_writes_the_record_and_the_displaced_mesh(cfg, tmp_path):
-    """The cell_mesh and cell_field rules: the mesh on disk, then the record (as cell_point's) and its VTU."""
+    """The cell_field rule: the cell meshed and solved in the job, its record (as cell_point's) and its VTU."""
     cfg = coarse(cfg)
     wildcards = SimpleNamespace(H="1.000", d="0.100")
-    mesh = tmp_path / "cell.npz"
-    cells.cell_mesh(SimpleNamespace(params=SimpleNamespace(cfg=cfg), wildcards=wildcards, output=[str(mesh)]))
     out = SimpleNamespace(json=tmp_path / "cell.json", vtu=tmp_path / "cell.vtu")
-    cells.cell_field(SimpleNamespace(params=SimpleNamespace(cfg=cfg), wildcards=wildcards, input=[str(mesh)], output=out))
+    cells.cell_field(SimpleNamespace(params=SimpleNamespace(cfg=cfg), wildcards=wildcards, output=out))
     record = json.loads(out.json.read_text())
     assert record["converged"] and record["H_over_L"] == 1.0 and record["interface_law"] == cfg["interface"]["law"]
     vtu = meshio.read(out.vtu)
     assert set(vtu.point_data) == {"u_plastic", "u_elastomer"}
-    assert vtu.cell_data["plastic"][0].sum() == np.count_nonzero(load_mesh(mesh).plastic)
+    assert vtu.cell_data["plastic"][0].sum() == np.count_nonzero(cell.build_mesh(cfg, 1.0, 0.1).plastic)
     # the elastomer's mean hoop displacement gradient is the record's strain: u_x(x = L) - u_x(x = 0) = eps_phi L
     L = cfg["geometry"]["L_mm"]
     x, u = vtu.points[:, 0], vtu.point_data["u_elastomer"][:, 0]

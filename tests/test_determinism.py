@@ -20,7 +20,7 @@ import yaml
 
 from kirigami.files import write_csv
 from kirigami.geometry.mesh import load_mesh, save_mesh
-from kirigami.models import cell
+from kirigami.models import cell, sweep_tables
 from kirigami.pipeline.cells import write_solved
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -37,7 +37,7 @@ def tiny_config() -> dict:
 
 
 def sweep(cfg: dict, out: Path) -> list[dict]:
-    """Mesh, solve and tabulate the tiny sweep into ``out`` as the workflow would."""
+    """Mesh, solve and tabulate the tiny sweep into ``out`` as the workflow would (each mesh also saved, to compare)."""
     records = []
     for H, d in POINTS:
         tag = f"H{H:.3f}_d{d:.3f}"
@@ -45,7 +45,7 @@ def sweep(cfg: dict, out: Path) -> list[dict]:
         solved = cell.point_state(cfg, H, d, load_mesh(out / f"{tag}.npz"))
         write_solved(solved, out / f"{tag}.json")
         records.append(solved.record)
-    write_csv(out / "cell_strains.csv", cell.gather_table(records))
+    write_csv(out / "cell_strains.csv", sweep_tables.cell_table(records))
     return records
 
 

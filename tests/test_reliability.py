@@ -28,7 +28,7 @@ from kirigami import files as logs
 from kirigami.fem.newton import NewtonSettings, solve_path
 from kirigami.geometry.mesh import load_mesh, save_mesh
 from kirigami.inputs.tables import load_cell_table, load_ring_table
-from kirigami.models import cell, ring
+from kirigami.models import cell, sweep_tables
 from kirigami.pipeline.cells import write_solved
 from kirigami.pipeline.design_figures import run_design
 from kirigami.pipeline.figure_files import save_figure
@@ -182,7 +182,7 @@ def _cell_records(failed):
 
 
 def test_cell_table_keeps_the_failed_point_flagged_with_empty_strains(failed_record, tmp_path):
-    frame = cell.gather_table(_cell_records(failed_record))
+    frame = sweep_tables.cell_table(_cell_records(failed_record))
     logs.write_csv(tmp_path / "cells.csv", frame)
     t = pd.read_csv(tmp_path / "cells.csv")
     assert len(t) == 4 and len(frame) == 4
@@ -193,7 +193,7 @@ def test_cell_table_keeps_the_failed_point_flagged_with_empty_strains(failed_rec
 
 
 def test_interpolation_next_to_a_failed_point_is_refused(failed_record, tmp_path, caplog):
-    logs.write_csv(tmp_path / "cells.csv", cell.gather_table(_cell_records(failed_record)))
+    logs.write_csv(tmp_path / "cells.csv", sweep_tables.cell_table(_cell_records(failed_record)))
     with caplog.at_level("WARNING", logger="kirigami"):
         table = load_cell_table(tmp_path / "cells.csv")
     assert "did not converge and are excluded" in caplog.text and "(H/L 0.5, delta1/L 0.18)" in caplog.text
@@ -206,7 +206,7 @@ def test_interpolation_next_to_a_failed_point_is_refused(failed_record, tmp_path
 
 
 def test_the_cell_figure_crosses_out_the_failed_point(failed_record, tmp_path):
-    logs.write_csv(tmp_path / "cells.csv", cell.gather_table(_cell_records(failed_record)))
+    logs.write_csv(tmp_path / "cells.csv", sweep_tables.cell_table(_cell_records(failed_record)))
     figure = plot_cell_strains(pd.read_csv(tmp_path / "cells.csv"))
     for ax in figure.axes[:2]:
         crosses = [ln for ln in ax.get_lines() if ln.get_label() == "not converged"]
@@ -230,7 +230,7 @@ def test_ring_table_figure_and_inversion_exclude_a_failed_ring(tmp_path):
     cells = tmp_path / "cells.csv"
     pd.DataFrame({"H_over_L": [0.5] * 3, "delta1_over_L": [0.02, 0.10, 0.18], "eps_z": [0.3, np.nan, 0.1],
                   "eps_phi": [0.05, np.nan, 0.01], "converged": [True, False, True]}).to_csv(cells, index=False)
-    frame = ring.gather_table(_ring_records(), pd.read_csv(cells), 0.5)
+    frame = sweep_tables.ring_table(_ring_records(), pd.read_csv(cells), 0.5)
     logs.write_csv(tmp_path / "ring.csv", frame)
     t = pd.read_csv(tmp_path / "ring.csv")
     bad = t[t.delta1_over_L == 0.10].iloc[0]

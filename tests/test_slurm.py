@@ -198,7 +198,7 @@ def test_smoke_targets_through_one_node_slurm(slurm, tmp_path):
     # every job went through Slurm: one Slurm job per job, the cell sweep as one group job, no local job
     comments = [j[1] for j in jobs]
     assert sum(c.startswith("rule_cell_sweep") for c in comments) == 1, comments
-    assert not any(c.startswith(("rule_cell_mesh", "rule_cell_point")) for c in comments), comments
+    assert not any(c.startswith("rule_cell_point") for c in comments), comments
     assert {"rule_cell_table", "rule_design_wildcards_jar", "rule_column_check_wildcards_jar"} <= set(comments)
     assert "Group job cell_sweep" in slog and table["rule"].value_counts().get("cell_point") == 4
     # the ring's first Slurm job failed and the job was resubmitted once
@@ -207,7 +207,7 @@ def test_smoke_targets_through_one_node_slurm(slurm, tmp_path):
     assert "Trying to restart job" in slog
     assert all(j[2] == "COMPLETED" for j in jobs if j[1] != FAIL_ONCE), jobs
     # the profile's numbers against what the jobs used
-    assert set(table["rule"]) == {"cell_mesh", "cell_point", "cell_table", "ring_point", "design", "column_check"}
+    assert set(table["rule"]) == {"cell_point", "cell_table", "ring_point", "design", "column_check"}
     assert (table["max_rss_MB"] < table["mem_mb"]).all() and (table["s"] < table["runtime_s"]).all(), table
     over = [j for j in jobs if j[2] == "COMPLETED" and used[j[0]] >= kilobytes(j[5]) / 1024]
     assert not over, (over, used)

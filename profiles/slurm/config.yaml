@@ -25,7 +25,6 @@ default-resources:
 # (a rule's max_rss moves by tens of MB from run to run) instead
 # (tests/test_profile.py checks the rule); the rest keep their rule's mem_mb.
 set-resources:
-  cell_mesh: {mem_mb: 1300}
   cell_point: {mem_mb: 1900}
   cell_field: {mem_mb: 1900}
   cell_table: {mem_mb: 1300}
@@ -67,7 +66,6 @@ set-resources:
   inflation_movie: {mem_mb: 1700}
 # the cell sweep's jobs take 10-30 s each: submit them eight to a SLURM job
 groups:
-  - cell_mesh=cell_sweep
   - cell_point=cell_sweep
   - cell_point_fitted=cell_sweep
   - k_sensitivity_point=cell_sweep

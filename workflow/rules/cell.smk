@@ -1,4 +1,4 @@
-# Unit-cell FE database (Fig. 2a): mesh -> one cell solve per grid point -> table -> figures.
+# Unit-cell FE database (Fig. 2a): one cell solve per grid point (on its own mesh) -> table -> figures.
 CELL_TAGS = [kconfig.point_tag(H, d) for H in config["cell_grid"]["H_over_L"] for d in config["cell_grid"]["delta1_over_L"]]
 FIELD_TAGS = [kconfig.point_tag(H, d) for H, d in config["cell_grid"]["fields_for"]]
 
@@ -7,30 +7,9 @@ wildcard_constraints:
     d=r"\d+\.\d{3}",
 
 
-rule cell_mesh:
-    conda:
-        "../envs/kirigami.yaml"
-    output:
-        temp(f"{OUT}/meshes/cell_H{{H}}_d{{d}}.npz"),
-    log:
-        f"{OUT}/logs/cell_mesh/H{{H}}_d{{d}}.log",
-    benchmark:
-        f"{OUT}/benchmarks/cell_mesh/H{{H}}_d{{d}}.tsv"
-    params:
-        cfg=section("geometry", "mesh"),
-    resources:
-        mem_mb=500,
-        runtime=5,
-    priority: 30
-    script:
-        "../scripts/cells.py"
-
-
 rule cell_point:
     conda:
         "../envs/kirigami.yaml"
-    input:
-        f"{OUT}/meshes/cell_H{{H}}_d{{d}}.npz",
     output:
         f"{OUT}/cells/cell_H{{H}}_d{{d}}.json",
     log:
@@ -38,7 +17,7 @@ rule cell_point:
     benchmark:
         f"{OUT}/benchmarks/cell_point/H{{H}}_d{{d}}.tsv"
     params:
-        cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver", load_path=True),
+        cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", load_path=True),
     threads: 1
     resources:
         mem_mb=1500,
@@ -51,8 +30,6 @@ rule cell_point:
 rule cell_field:
     conda:
         "../envs/kirigami.yaml"
-    input:
-        f"{OUT}/meshes/cell_H{{H}}_d{{d}}.npz",
     output:
         vtu=f"{OUT}/fields/cell_H{{H}}_d{{d}}.vtu",
         json=f"{OUT}/fields/cell_H{{H}}_d{{d}}.json",
@@ -61,7 +38,7 @@ rule cell_field:
     benchmark:
         f"{OUT}/benchmarks/cell_field/H{{H}}_d{{d}}.tsv"
     params:
-        cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver", load_path=True),
+        cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", load_path=True),
     resources:
         mem_mb=1500,
         runtime=10,
@@ -88,7 +65,7 @@ rule cell_table:
         runtime=5,
     priority: 30
     script:
-        "../scripts/cells.py"
+        "../scripts/tables.py"
 
 
 rule fig2a:
@@ -147,7 +124,7 @@ rule mesh_convergence:
         mem_mb=3500,
         runtime=30,
     script:
-        "../scripts/cells.py"
+        "../scripts/tables.py"
 
 
 ALL_TARGETS += [

@@ -154,7 +154,7 @@ rule supercell_table:
         mem_mb=500,
         runtime=5,
     script:
-        "../scripts/supercells.py"
+        "../scripts/tables.py"
 
 
 rule strip_point:
@@ -194,7 +194,7 @@ rule strip_table:
         runtime=5,
     priority: STRIP_PRIORITY
     script:
-        "../scripts/supercells.py"
+        "../scripts/tables.py"
 
 
 rule supercell_figure:

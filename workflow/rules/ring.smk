@@ -64,7 +64,7 @@ rule ring_table:
         runtime=5,
     priority: 20
     script:
-        "../scripts/ring.py"
+        "../scripts/tables.py"
 
 
 rule fig3b_ring:

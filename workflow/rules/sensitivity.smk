@@ -14,8 +14,6 @@ wildcard_constraints:
 rule k_sensitivity_point:
     conda:
         "../envs/kirigami.yaml"
-    input:
-        f"{OUT}/meshes/cell_H{{H}}_d{{d}}.npz",
     output:
         f"{OUT}/k_sensitivity/{{law}}_k{{k}}_H{{H}}_d{{d}}.json",
     log:
@@ -23,7 +21,7 @@ rule k_sensitivity_point:
     benchmark:
         f"{OUT}/benchmarks/k_sensitivity/{{law}}_k{{k}}_H{{H}}_d{{d}}.tsv"
     params:
-        cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver"),
+        cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver"),
     threads: 1
     resources:
         mem_mb=1500,
@@ -47,7 +45,7 @@ rule k_sensitivity:
         mem_mb=500,
         runtime=5,
     script:
-        "../scripts/sensitivity.py"
+        "../scripts/tables.py"
 
 
 rule k_sensitivity_figure:
@@ -73,8 +71,6 @@ rule k_sensitivity_figure:
 rule k_calibration:
     conda:
         "../envs/kirigami.yaml"
-    input:
-        f"{OUT}/meshes/cell_{CAL_TAG}.npz",
     output:
         f"{OUT}/tables/k_calibration.json",
     log:
@@ -82,7 +78,7 @@ rule k_calibration:
     benchmark:
         f"{OUT}/benchmarks/k_calibration.tsv"
     params:
-        cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver", "calibration"),
+        cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver", "calibration"),
     resources:
         mem_mb=1500,
         runtime=60,
@@ -94,7 +90,6 @@ rule cell_point_fitted:
     conda:
         "../envs/kirigami.yaml"
     input:
-        mesh=f"{OUT}/meshes/cell_H{{H}}_d{{d}}.npz",
         fit=f"{OUT}/tables/k_calibration.json",
     output:
         f"{OUT}/cells_fitted/cell_H{{H}}_d{{d}}.json",
@@ -103,7 +98,7 @@ rule cell_point_fitted:
     benchmark:
         f"{OUT}/benchmarks/cell_point_fitted/H{{H}}_d{{d}}.tsv"
     params:
-        cfg=section("plastic", "elastomer", "interface", "load", "mesh", "solver"),
+        cfg=section("geometry", "plastic", "elastomer", "interface", "load", "mesh", "solver"),
     threads: 1
     resources:
         mem_mb=1500,
@@ -127,7 +122,7 @@ rule cell_table_fitted:
         mem_mb=500,
         runtime=5,
     script:
-        "../scripts/sensitivity.py"
+        "../scripts/tables.py"
 
 
 rule fig2a_fitted:

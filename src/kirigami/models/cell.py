@@ -18,7 +18,6 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-import pandas as pd
 
 from kirigami.fem import linsolve
 from kirigami.fem.newton import NewtonSettings, solve_path
@@ -156,8 +155,9 @@ def solve_cell(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh=None) ->
     return solve_cell_state(cfg, H_over_L, d1_over_L, sheet_mesh).record
 
 
-def point_state(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh, stops=()) -> Solved:
-    """One grid point of a sweep on its mesh: :func:`solve_cell_state` with the interface and elastomer named.
+def point_state(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh=None, stops=()) -> Solved:
+    """One grid point of a sweep on its mesh (made here when ``sheet_mesh`` is None): :func:`solve_cell_state`
+    with the interface and elastomer named.
 
     A point that does not converge has ``converged = false`` and null strains, never a number.
     """
@@ -166,10 +166,3 @@ def point_state(cfg: dict, H_over_L: float, d1_over_L: float, sheet_mesh, stops=
     solved.record["interface_law"] = cfg["interface"]["law"]
     solved.record["elastomer_model"] = cfg["elastomer"]["model"]
     return solved
-
-
-def gather_table(records: list[dict]) -> pd.DataFrame:
-    """The cell database: one line per grid point, sorted by ``(H/L, delta1/L)``."""
-    cols = ["H_over_L", "delta1_over_L", "eps_z", "eps_phi", "gamma", "converged", "reason", "load_reached",
-            "newton_iterations", "load_steps", "cutbacks", "unknowns", "k_factor", "interface_law", "elastomer_model"]
-    return pd.DataFrame([{c: r.get(c) for c in cols} for r in records]).sort_values(["H_over_L", "delta1_over_L"])

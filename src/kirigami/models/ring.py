@@ -26,7 +26,6 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
-import pandas as pd
 
 from kirigami.geometry import sheet as geometry
 from kirigami.geometry.mesh import MeshSizes, mesh_sheet
@@ -99,21 +98,3 @@ def solve_ring_state(cfg: dict, d1_over_L: float, stiff_at: int = 0, stops=(), *
 def solve_ring(cfg: dict, d1_over_L: float, stiff_at: int = 0, **sheet_kw) -> dict:
     """Inflate the ring to ``Pbar``; the record of the ring table (strains, bending, path, cost)."""
     return solve_ring_state(cfg, d1_over_L, stiff_at, **sheet_kw).record
-
-
-def gather_table(records: list[dict], cells: pd.DataFrame, H_over_L: float) -> pd.DataFrame:
-    """The ring table, with the unit cell's ``eps_z`` at the same ``d`` (H/L of the ring) beside it.
-
-    The cell value is read off the cell database ``cells`` (linear in ``delta1/L`` along
-    the ring's ``H/L`` row; NaN where that row is not in the database or the
-    cell did not converge), and ``eps_z_ring_over_cell`` shows the coupling.
-    """
-    row = cells[np.isclose(cells.H_over_L, H_over_L) & cells.converged.astype(bool)].sort_values("delta1_over_L")
-    cols = ["delta1_over_L", "eps_z", "eps_phi", "dtheta_rad", "gamma", "converged", "reason", "newton_iterations", "unknowns"]
-    frame = pd.DataFrame([{c: r.get(c) for c in cols} for r in records]).sort_values("delta1_over_L")
-    if len(row):
-        frame["eps_z_cell"] = np.interp(frame.delta1_over_L, row.delta1_over_L, row.eps_z, left=np.nan, right=np.nan)
-    else:
-        frame["eps_z_cell"] = np.nan
-    frame["eps_z_ring_over_cell"] = frame.eps_z / frame.eps_z_cell
-    return frame

@@ -13,7 +13,6 @@ from __future__ import annotations
 import logging
 
 import numpy as np
-import pandas as pd
 from scipy.optimize import brentq
 
 from kirigami.models import cell
@@ -21,16 +20,12 @@ from kirigami.models import cell
 log = logging.getLogger("kirigami")
 
 
-def sensitivity_table(records: list[dict]) -> pd.DataFrame:
-    """One line per ``(cell, interface law, k factor)`` of the sensitivity study, sorted so."""
-    cols = ["H_over_L", "delta1_over_L", "interface_law", "k_factor", "eps_phi", "eps_z", "converged", "reason"]
-    frame = pd.DataFrame([{c: r.get(c) for c in cols} for r in records])
-    return frame.sort_values(["H_over_L", "delta1_over_L", "interface_law", "k_factor"])
-
-
-def fit_k_factor(cfg: dict, sheet_mesh) -> dict:
-    """The k factor giving the paper's ``eps_phi`` at the calibration cell (Brent on ``log10 k``), on its mesh."""
+def fit_k_factor(cfg: dict, sheet_mesh=None) -> dict:
+    """The k factor giving the paper's ``eps_phi`` at the calibration cell (Brent on ``log10 k``), on its mesh
+    (made once here when ``sheet_mesh`` is None)."""
     cal = cfg["calibration"]
+    if sheet_mesh is None:
+        sheet_mesh = cell.build_mesh(cfg, cal["H_over_L"], cal["delta1_over_L"])
     evaluations = []
 
     def mismatch(log_k: float) -> float:
