@@ -63,9 +63,21 @@ def paired_ratios(a_times, b_times) -> dict:
     return summary(x / y for x, y in zip(a, b))
 
 
+def cpu_model() -> str:
+    """The CPU's model name (``/proc/cpuinfo``; ``platform.processor()`` elsewhere): MKL's code paths, and so
+    both the time and the last bits of a factorisation, depend on it."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
 def machine() -> dict:
-    return {"cpu_count": os.cpu_count(), "platform": platform.platform(), "python": platform.python_version(),
-            "mkl_threads": os.environ.get("MKL_NUM_THREADS", "default")}
+    return {"cpu_count": os.cpu_count(), "cpu_model": cpu_model(), "platform": platform.platform(),
+            "python": platform.python_version(), "mkl_threads": os.environ.get("MKL_NUM_THREADS", "default")}
 
 
 def record(figures: dict, out=None) -> Path:
