@@ -20,10 +20,14 @@ STATE   := .snakemake/kirigami-known-state
 # constraints.txt pins every package at the version the project is tested with (Linux x86_64,
 # Python 3.11); `make setup` installs through it.  After a deliberate upgrade inside .venv,
 # `make constraints` rewrites it from the venv (pip freeze, without the editable kirigami itself).
+# pip byte-compiles the installed modules one by one (about 40 s of the install's 70); compileall does it
+# on every core (16 s on two).  Not left to the first imports: with PYTHONDONTWRITEBYTECODE set, every
+# process would compile its imports again (13 s against 4.6 s for the figure stages' imports).
 $(STAMP): pyproject.toml constraints.txt
 	test -x $(PY) || python3 -m venv $(VENV)
 	$(PY) -m pip install -q --upgrade pip
-	$(PY) -m pip install -q -c constraints.txt -e ".[test,bench,cluster]"
+	$(PY) -m pip install -q --no-compile -c constraints.txt -e ".[test,bench,cluster]"
+	$(PY) -m compileall -q -j 0 "$$($(PY) -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')" > /dev/null
 	touch $(STAMP)
 
 setup: $(STAMP) $(STATE)

@@ -21,7 +21,8 @@ from kirigami.design.designs import Design
 from kirigami.design.optimisers import Run
 from kirigami.design.problems import AxisymmetricProblem, PathProblem
 from kirigami.design.shapes import axisymmetric_shape
-from kirigami.design.strip_rows import StripAxisymmetricProblem, bulb_frame, strip_hoop
+from kirigami.design.strip_rows import StripAxisymmetricProblem, bulb_frame
+from kirigami.models.strip_removal import strip_hoop
 from kirigami.inputs.tables import load_cell_table, load_ring_table
 from kirigami.inputs.targets import Target
 from kirigami.pipeline import inflation as stage

@@ -28,7 +28,7 @@ from kirigami.inputs import targets
 from kirigami.inputs.config import ConfigError, validate
 from kirigami.inputs.tables import TableError, load_cell_table, load_ring_table, load_strip_table
 from kirigami.inputs.targets import Target, TargetError, load_target
-from kirigami.models.strip_removal import eps_total
+from kirigami.models.strip_removal import eps_total, strip_hoop
 from kirigami.pipeline import removal as stage
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -54,7 +54,7 @@ def cfg():
 
 @pytest.fixture(scope="module")
 def hoop(cfg):
-    return strip_rows.strip_hoop(cfg, 16 * L / (2 * np.pi))
+    return strip_hoop(cfg, 16 * L / (2 * np.pi))
 
 
 # --------------------------------------------------------------------------- Eq. 8 and the strip rule

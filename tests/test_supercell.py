@@ -13,7 +13,7 @@ import skfem
 
 from coarse import coarse
 from kirigami.checks.supercell import compare
-from kirigami.design.strip_rows import strip_hoop
+from kirigami.models.strip_removal import strip_hoop
 from kirigami.geometry.mesh import MeshSizes, SheetMesh, mesh_sheet
 from kirigami.geometry.sheet import sheet_slits
 from kirigami.models import supercell

@@ -15,7 +15,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from kirigami.design.strip_rows import StripHoop, strip_hoop
+from kirigami.models.strip_removal import StripHoop, strip_hoop
 from kirigami.models.strip_removal import eps_total
 
 STRIP_CASES = ("cell", "pair")

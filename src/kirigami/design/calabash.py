@@ -18,7 +18,8 @@ from kirigami.design.designs import Design
 from kirigami.design.optimisers import OptimiserSettings
 from kirigami.inputs.sections import Geometry
 from kirigami.design.strip_rows import (RemovalSettings, bulb_frame, eps_phi_e_range, profile_record, reach_eps,
-                                        runs_record, strip_design, strip_hoop, strip_rects)
+                                        runs_record, strip_design, strip_rects)
+from kirigami.models.strip_removal import strip_hoop
 from kirigami.design.summary import table_record
 from kirigami.geometry.sheet import Sheet
 from kirigami.inputs.tables import CellTable, StripTable, file_digest

@@ -10,7 +10,7 @@ below the lowest one), and each row follows the forward model of its design:
 * a cell row (the jar, the bulbs, a path's uniform rows): ``eps = eps_table(H/L, delta1/L)``, bilinear;
 * a strip row (the calabash, the squash's bulb), Eq. 8 with the row's cut ``w_e``:
   ``eps_tot = ((L - w_e) eps_phi + w_e eps_phi_e(eps_z)) / L``, ``eps_phi_e`` Eq. 7 at ``P = Pbar / R``,
-  ``r = R`` (:func:`kirigami.design.strip_rows.strip_hoop`);
+  ``r = R`` (:func:`kirigami.models.strip_removal.strip_hoop`);
 * a ring row (the hook, the squash's neck): ``dtheta(delta1)`` of the ring table, the turning
   ``beta = cos(phi) dtheta`` towards its stiff cell, ``eps_z`` the ring's at that turning; a path's tube
   radius ``R (1 + eps_phi(H/L, delta1))`` as the path designs have it;
@@ -38,7 +38,7 @@ from kirigami.design.forward import axisymmetric_rows, path_rows
 from kirigami.design.neck import SquashShape, ring_hoop
 from kirigami.design.shapes import axisymmetric_shape, path_shape
 from kirigami.design.squash import squash_mesh
-from kirigami.design.strip_rows import StripHoop, strip_hoop
+from kirigami.models.strip_removal import StripHoop, strip_hoop
 from kirigami.inputs.pressure_tables import (SAME_PRESSURE, cell_path_frame, cell_table_at, recorded_pressures,
                                              ring_path_frame, ring_table_at)
 from kirigami.inputs.tables import CellTable, RingTable, TableError

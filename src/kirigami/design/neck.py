@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike
 
-from kirigami.design.strip_rows import StripHoop
+from kirigami.models.strip_removal import StripHoop
 from kirigami.geometry.strips import RemovalError
 from kirigami.inputs.targets import SquashTarget
 

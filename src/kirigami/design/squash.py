@@ -23,7 +23,8 @@ from kirigami.design.problems import PathProblem
 from kirigami.inputs.sections import Geometry, RingSettings
 from kirigami.design.silhouettes import mismatch_record
 from kirigami.design.strip_rows import (RemovalSettings, bulb_frame, checked_design, eps_phi_e_range, profile_record,
-                                        reach_eps, runs_record, strip_design, strip_hoop, strip_rects)
+                                        reach_eps, runs_record, strip_design, strip_rects)
+from kirigami.models.strip_removal import strip_hoop
 from kirigami.design.summary import table_record
 from kirigami.design.turning import path_measures, straighten
 from kirigami.geometry.sheet import Sheet

@@ -17,7 +17,7 @@ hinges; per cell on average ``w_e`` is removed, so the row's hoop strain is
 
 ``eps_phi``, ``eps_z`` the cell table's for the row's ``(H/L, delta1/L)``,
 ``eps_phi_e`` Eq. 7 at ``P = Pbar/R``, ``r = R``, ``lam_z = 1 + eps_z``
-(tabulated in ``eps_z``, :func:`strip_hoop`).  With a strip table
+(tabulated in ``eps_z``, :func:`kirigami.models.strip_removal.strip_hoop`).  With a strip table
 (``removal.strip_model: supercell``, :class:`kirigami.inputs.tables.StripTable`)
 a strip row's ``(eps_z, eps_phi)`` are instead the S15b supercell FE's at its
 ``(H/L, delta1/L)``, bilinear in the grid, and its height ``H (1 + eps_z)``
@@ -46,7 +46,7 @@ from kirigami.inputs.sections import Geometry
 from kirigami.geometry.strips import TOL, RemovalError, strip_cells, strip_rect, strip_width
 from kirigami.inputs.tables import CellTable, StripTable
 from kirigami.inputs.targets import Target
-from kirigami.models.strip import hoop_stretch
+from kirigami.models.strip_removal import StripHoop
 
 log = logging.getLogger("kirigami")
 
@@ -66,30 +66,6 @@ class RemovalSettings:
     def from_config(cls, removal: dict) -> RemovalSettings:
         return cls(removal["strip_rule"], removal["reach_fraction"], removal["max_removed_per_side"],
                    removal["constant_w_e_mm"], dict(removal.get("optimisers", {})))
-
-
-@dataclass(frozen=True)
-class StripHoop:
-    """``eps_phi_e(eps_z)``: Eq. 7 (loading branch) on a grid of ``eps_z``, linear between; NaN outside."""
-
-    eps_z: np.ndarray
-    eps_phi_e: np.ndarray
-    P_MPa: float
-    r_mm: float
-
-    def __call__(self, eps_z: ArrayLike) -> np.ndarray:
-        e = np.asarray(eps_z, dtype=float)
-        out = np.interp(e, self.eps_z, self.eps_phi_e)
-        return np.where((e >= self.eps_z[0]) & (e <= self.eps_z[-1]), out, np.nan)
-
-
-def strip_hoop(cfg: dict, R: float, eps_z_range: tuple[float, float] = (-0.1, 1.0), n: int = 111) -> StripHoop:
-    """Tabulate Eq. 7 at ``P = Pbar / R``, ``r = R``, the config's Gent elastomer (interpolation error < 1e-4)."""
-    el = cfg["elastomer"]
-    P = cfg["load"]["Pbar_N_per_mm"] / R  # N/mm^2 = MPa
-    ez = np.linspace(*eps_z_range, n)
-    e = np.array([hoop_stretch(P, 1 + x, el["mu_MPa"], el["Jm"], el["thickness_mm"], R).eps_phi for x in ez])
-    return StripHoop(ez, e, P, R)
 
 
 class StripAxisymmetricProblem(AxisymmetricProblem):

@@ -21,7 +21,8 @@ from kirigami.design.fe_loop import FeRows, LoopResult, LoopSettings, fe_target_
 from kirigami.design.forward import polyline_distance
 from kirigami.design.optimisers import OptimiserSettings
 from kirigami.design.problems import AxisymmetricProblem
-from kirigami.design.strip_rows import RemovalSettings, StripAxisymmetricProblem, bulb_frame, strip_hoop, strip_rects
+from kirigami.design.strip_rows import RemovalSettings, StripAxisymmetricProblem, bulb_frame, strip_rects
+from kirigami.models.strip_removal import strip_hoop
 from kirigami.files import write_csv, write_json
 from kirigami.geometry.cut_file import write_svg
 from kirigami.geometry.sheet import Sheet
