@@ -15,8 +15,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from kirigami.models.strip_removal import StripHoop, strip_hoop
-from kirigami.models.strip_removal import eps_total
+from kirigami.models.strip_removal import StripHoop, eps_total, strip_hoop
 
 STRIP_CASES = ("cell", "pair")
 
