@@ -7,7 +7,8 @@ VENV    := .venv
 PY      := $(VENV)/bin/python
 STAMP   := $(VENV)/.installed
 # the tests' workers: the smoke run of every rule (tests/test_smoke.py) and the Slurm run start first and
-# the rest fill in around them; one BLAS thread each (tests/conftest.py)
+# the rest fill in around them; one BLAS thread each (tests/conftest.py); glibc's malloc as a workflow job's
+# (kirigami.pipeline.job_env)
 PYTEST_JOBS ?= -n 3
 # A fresh checkout's files all get the checkout time, so Snakemake would see some committed results as
 # older than their inputs, and it has no record of the params and code that made them.  `make setup`
@@ -50,7 +51,7 @@ reproduce: $(STAMP)
 
 test: $(STAMP) $(STATE)
 	$(VENV)/bin/snakemake -n -q
-	$(VENV)/bin/pytest -q $(PYTEST_JOBS) --dist loadfile --no-loadscope-reorder
+	$(PY) -m kirigami.pipeline.job_env $(VENV)/bin/pytest -q $(PYTEST_JOBS) --dist loadfile --no-loadscope-reorder
 
 bench: $(STAMP)
 	$(PY) -m benchmarks --write

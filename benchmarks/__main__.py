@@ -8,8 +8,11 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from pathlib import Path
+
+from kirigami.pipeline import job_env
 
 from . import common
 
@@ -90,4 +93,6 @@ def main(argv=None) -> int:
 
 
 if __name__ == "__main__":
+    if any(k not in os.environ for k in job_env.MALLOC):  # time what a workflow job runs (its malloc settings)
+        job_env.exec_with_malloc([sys.executable, "-m", "benchmarks", *sys.argv[1:]])
     sys.exit(main())

@@ -3,9 +3,10 @@ import os
 # one BLAS/PARDISO thread per test process, as the workflow gives each job (workflow/rules/common.smk):
 # with `pytest -n 2` on two cores, MKL's default of a thread per core oversubscribes them and its
 # threads spin-wait (a third of the FE tests' CPU time).  Set before numpy loads MKL; inherited by
-# every Snakemake run a test starts.
-for _var in ("MKL_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")
+# every Snakemake run a test starts.  (`make test` starts pytest with glibc's malloc settings too.)
+from kirigami.pipeline import job_env  # noqa: E402  (it imports nothing that loads numpy)
+
+job_env.set_defaults(job_env.THREADS)
 
 import copy  # noqa: E402
 import shutil  # noqa: E402

@@ -5,6 +5,7 @@ from pathlib import Path
 from snakemake.utils import validate
 from kirigami.inputs import config as kconfig
 from kirigami import plots as kplots
+from kirigami.pipeline import job_env
 from kirigami.pipeline.scheduler_timers import coalesce_unless_disabled
 
 # the package's checks first (every error, one line each, field and allowed range named),
@@ -16,9 +17,9 @@ validate(config, schema="../schemas/config.schema.yaml")
 # docstring; docs/model.md section 10)
 coalesce_unless_disabled()
 
-# one BLAS/PARDISO thread per job: Snakemake's -c spreads the cores over jobs
-for _var in ("MKL_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS"):
-    os.environ.setdefault(_var, "1")
+# every job's environment (kirigami.pipeline.job_env): one BLAS/PARDISO thread (Snakemake's -c spreads the
+# cores over jobs), and glibc's malloc keeping freed blocks on its heap (the FE's temporaries reuse pages)
+job_env.set_defaults({**job_env.THREADS, **job_env.MALLOC})
 
 # Rule priorities (`priority:`) put the study's critical path first on few cores: the cell sweep and
 # its table (30: every design waits for it), the rings and their table (20: the hook and the squash),

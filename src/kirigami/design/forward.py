@@ -12,15 +12,44 @@ import numpy as np
 from kirigami.inputs.resample import douglas_peucker
 
 
+#: point-segment pairs per pass of :func:`polyline_distance`: each temporary stays under 128 KiB, glibc's
+#: threshold above which every allocation is a fresh ``mmap`` whose pages fault in again on each pass; a
+#: batch of 51 designs x 50 rows against 111 segments took 3.8 ms instead of 11.2 ms in one pass
+#: (docs/model.md section 10, "Session 16").  The arithmetic per pair is the same.
+PAIRS_PER_PASS = 15000
+
+
 def polyline_distance(points: np.ndarray, polyline: np.ndarray, squared: bool = False) -> np.ndarray:
     """Distance (or its square) from ``points[..., 2]`` to the closest point of the polyline ``(m, 2)``.
 
     For each segment ``a + t (b - a)``, ``t = clip((p - a).(b - a) / |b - a|^2, 0, 1)``;
-    the distance is the smallest ``|p - a - t (b - a)|``.  Vectorised over points and segments.
+    the distance is the smallest ``|p - a - t (b - a)|``.  Vectorised over points and segments, in passes
+    of at most :data:`PAIRS_PER_PASS` point-segment pairs.
     """
+    points = np.asarray(points, dtype=float)
+    segments = _segments(polyline)
+    per_pass = max(1, PAIRS_PER_PASS // segments[0].size)
+    flat = points.reshape(-1, 2)
+    if flat.shape[0] <= per_pass:
+        d2 = _squared_distance(points, segments)
+    else:
+        d2 = np.empty(flat.shape[0])
+        for k in range(0, flat.shape[0], per_pass):
+            d2[k:k + per_pass] = _squared_distance(flat[k:k + per_pass], segments)
+        d2 = d2.reshape(points.shape[:-1])
+    return d2 if squared else np.sqrt(d2)
+
+
+def _segments(polyline: np.ndarray) -> tuple[np.ndarray, ...]:
+    """``(a_x, a_y, (b - a)_x, (b - a)_y, 1/|b - a|^2)`` of the polyline's segments."""
     ax, ay = polyline[:-1, 0], polyline[:-1, 1]
     bx, by = polyline[1:, 0] - ax, polyline[1:, 1] - ay
-    inv = 1.0 / (bx * bx + by * by)
+    return ax, ay, bx, by, 1.0 / (bx * bx + by * by)
+
+
+def _squared_distance(points: np.ndarray, segments: tuple[np.ndarray, ...]) -> np.ndarray:
+    """The smallest squared distance of each point to the segments (:func:`polyline_distance`)."""
+    ax, ay, bx, by, inv = segments
     px = points[..., 0, None] - ax
     py = points[..., 1, None] - ay
     t = (px * bx + py * by) * inv
@@ -30,8 +59,7 @@ def polyline_distance(points: np.ndarray, polyline: np.ndarray, squared: bool = 
     px *= px
     py *= py
     px += py
-    d2 = px.min(axis=-1)
-    return d2 if squared else np.sqrt(d2)
+    return px.min(axis=-1)
 
 
 def simplified(polyline: np.ndarray, tol: float = 1e-9) -> np.ndarray:

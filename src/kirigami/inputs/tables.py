@@ -3,8 +3,8 @@
 * Cell table (Fig. 2a), ``tables/cell_strains.csv``: one line per grid point
   ``(H/L, delta1/L)`` of a full rectangular grid with ``eps_z``, ``eps_phi``
   and ``converged``.  Strains between grid points are bilinear in
-  ``(H/L, delta1/L)`` (:class:`scipy.interpolate.RegularGridInterpolator`,
-  ``method='linear'``), as in the paper.
+  ``(H/L, delta1/L)`` (:class:`kirigami.inputs.bilinear.Bilinear`, the arithmetic
+  of scipy's ``RegularGridInterpolator(method='linear')``), as in the paper.
 * Ring table (Fig. 3b), ``tables/ring.csv``: one line per ``d = delta1/L`` of
   the seven soft cells of an 8-cell ring with ``eps_z``, ``dtheta_rad`` and
   ``converged``.  The design variable of a bending row is the signed turning
@@ -34,7 +34,8 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from scipy.interpolate import RegularGridInterpolator
+
+from kirigami.inputs.bilinear import Bilinear
 
 log = logging.getLogger("kirigami")
 
@@ -120,14 +121,15 @@ class CellTable:
         failed = (~self.converged).astype(float)
         values = np.stack([np.where(self.converged, self.eps_z, 0.0),
                            np.where(self.converged, self.eps_phi, 0.0), failed], axis=-1)
-        object.__setattr__(self, "_interp", RegularGridInterpolator(
-            (self.H_over_L, self.delta1_over_L), values, method="linear", bounds_error=False, fill_value=np.nan))
+        object.__setattr__(self, "_interp", Bilinear(np.asarray(self.H_over_L, float),
+                                                     np.asarray(self.delta1_over_L, float), values))
+        object.__setattr__(self, "_bounds", ((float(self.H_over_L[0]), float(self.H_over_L[-1])),
+                                             (float(self.delta1_over_L[0]), float(self.delta1_over_L[-1]))))
 
     @property
     def bounds(self) -> tuple[tuple[float, float], tuple[float, float]]:
         """``((H/L lo, hi), (delta1/L lo, hi))`` of the grid."""
-        return ((float(self.H_over_L[0]), float(self.H_over_L[-1])),
-                (float(self.delta1_over_L[0]), float(self.delta1_over_L[-1])))
+        return self._bounds
 
     @property
     def failed_points(self) -> list[tuple[float, float]]:
@@ -141,8 +143,7 @@ class CellTable:
         (h0, h1), (d0, d1) = self.bounds
         tol = 1e-12
         outside = (H < h0 - tol) | (H > h1 + tol) | (d < d0 - tol) | (d > d1 + tol)
-        pts = np.stack([np.clip(H, h0, h1), np.clip(d, d0, d1)], axis=-1)
-        v = self._interp(pts)
+        v = self._interp(H.clip(h0, h1), d.clip(d0, d1))
         bad = outside | (v[..., 2] > 1e-12) | ~np.isfinite(v[..., 0])
         ez = np.where(bad, np.nan, v[..., 0])
         ep = np.where(bad, np.nan, v[..., 1])
