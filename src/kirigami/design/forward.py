@@ -28,7 +28,7 @@ def polyline_distance(points: np.ndarray, polyline: np.ndarray, squared: bool = 
     """
     points = np.asarray(points, dtype=float)
     segments = _segments(polyline)
-    per_pass = max(1, PAIRS_PER_PASS // segments[0].size)
+    per_pass = max(1, PAIRS_PER_PASS // max(1, segments[0].size))
     flat = points.reshape(-1, 2)
     if flat.shape[0] <= per_pass:
         d2 = _squared_distance(points, segments)
