@@ -9,9 +9,9 @@ On the cell ``[x_i, x_{i+1}] x [y_j, y_{j+1}]`` that holds ``(x, y)``, with
 
 This is :class:`scipy.interpolate.RegularGridInterpolator` with ``method='linear'``, term by term and in
 its order of summation (scipy 1.17: the interval ``x_i <= x < x_{i+1}``, the last one closed), so the two
-agree bit for bit (``tests/test_tables.py``).  It exists because the optimisers evaluate a design of 20 rows
+agree bit for bit (``tests/test_lookups.py``).  It exists because the optimisers evaluate a design of 20 rows
 one point at a time: scipy's interpolator spends about 180 us per call on checking and reshaping its
-input, this about 20 us (docs/model.md section 10, "Session 16").  The caller keeps the query inside the
+input, this about 30 us (docs/model.md section 10, "Session 16").  The caller keeps the query inside the
 grid; a NaN coordinate gives NaN.
 """
 
