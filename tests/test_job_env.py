@@ -11,7 +11,7 @@ from kirigami.pipeline import job_env
 SHOW = "import os; print(os.environ['MALLOC_MMAP_THRESHOLD_'], os.environ['MALLOC_TRIM_THRESHOLD_'])"
 
 
-def _run(env: dict) -> str:
+def _run(env: dict) -> list[str]:
     cmd = [sys.executable, "-m", "kirigami.pipeline.job_env", sys.executable, "-c", SHOW]
     return subprocess.run(cmd, env=env, capture_output=True, text=True, check=True).stdout.split()
 
